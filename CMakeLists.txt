@@ -14,13 +14,21 @@ option(SURGE_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON
 option(SURGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SURGE_VECTOR_CLONES "Compile the hot loops also for AVX2, chosen at load time (bitwise-identical results)" ON)
 option(SURGE_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
+# A statically linked `surge` starts in ~3 ms instead of ~25 ms: Debian's shared HDF5 pulls in libcurl and
+# some 35 libraries behind it (TLS, Kerberos, LDAP) that the dynamic loader must map and relocate at
+# every start, although surge never opens a remote file (docs/performance.md).
+option(SURGE_STATIC_DEPENDENCIES "Link HDF5, yaml-cpp and the C++ runtime into the surge executable statically" ON)
 
 # Dependencies: Debian 12 packages only, nothing is downloaded.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+if(SURGE_STATIC_DEPENDENCIES)
+  set(HDF5_USE_STATIC_LIBRARIES ON)
+endif()
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+include(cmake/StaticDependencies.cmake)
 
 # Warnings on the project's own targets only; no FMA contraction so results do not
 # depend on whether the compiler fuses multiply-adds (determinism across builds).
@@ -61,6 +69,7 @@ add_library(surge
   src/simulation/simulation.cpp
   src/simulation/recorder.cpp
   src/simulation/mass_balance.cpp
+  src/simulation/state_scan.cpp
   src/study/time_series.cpp
   src/study/error_metrics.cpp
   src/study/reference_csv.cpp
@@ -91,13 +100,17 @@ if(SURGE_VECTOR_CLONES)
 endif()
 target_link_libraries(surge
   PUBLIC Eigen3::Eigen
-  PRIVATE surge_options yaml-cpp nlohmann_json::nlohmann_json hdf5::hdf5_cpp hdf5::hdf5)
+  PRIVATE surge_options surge::yaml_cpp nlohmann_json::nlohmann_json surge::hdf5)
 
 add_executable(surge_cli src/cli/main.cpp src/cli/progress.cpp src/cli/study_commands.cpp
   src/cli/regress_command.cpp)
 set_target_properties(surge_cli PROPERTIES OUTPUT_NAME surge)
 target_include_directories(surge_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(surge_cli PRIVATE surge::surge surge_options CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(SURGE_STATIC_DEPENDENCIES AND NOT SURGE_SANITIZE)
+  # The C++ runtime too: its ~2000 symbol relocations are most of what the loader still does at start.
+  target_link_options(surge_cli PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 
 if(SURGE_BUILD_TESTS)
   enable_testing()

@@ -20,16 +20,17 @@ const FrictionModel kModels[] = {FrictionModel::none,        FrictionModel::stea
 
 // One pipe of the seed's rig (d = 20 mm, c = 1250 m/s, ε = 1 mm, U0 = 0.228 m/s) with `reaches` reaches,
 // stepped with fixed end states: isolates the interior update and the friction term.
-void mocInterior(benchmark::State& state) {
-  const FrictionModel model = kModels[state.range(0)];
-  const int reaches = static_cast<int>(state.range(1));
+PipeDefinition seedPipe(int reaches) {
   PipeDefinition pipe;
   pipe.diameter = 0.020;
   pipe.roughness = 1e-3;
   pipe.waveSpeed = 1250.0;
   pipe.length = 0.02 * reaches;
-  FrictionDefinition friction;
-  friction.model = model;
+  return pipe;
+}
+
+void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const FrictionDefinition& friction,
+                    int reaches) {
   const FluidDefinition fluid;
   const double dx = 0.02, dt = dx / pipe.waveSpeed, flow = 7.17e-5;
   const double area = std::numbers::pi * pipe.diameter * pipe.diameter / 4.0;
@@ -50,8 +51,27 @@ void mocInterior(benchmark::State& state) {
   const double nodeSteps = static_cast<double>(state.iterations()) * (reaches - 1);
   // Printed in seconds per node-step with an SI prefix: "424p" is 0.424 ns.
   state.counters["time_per_node_step"] = benchmark::Counter(nodeSteps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.SetLabel(std::string(frictionName(model)) + ", " + std::to_string(built.info.weightingTerms) + " terms");
+  state.SetLabel(std::string(frictionName(friction.model)) + ", " + std::to_string(built.info.weightingTerms) + " terms");
 }
+
+void mocInterior(benchmark::State& state) {
+  const int reaches = static_cast<int>(state.range(1));
+  FrictionDefinition friction;
+  friction.model = kModels[state.range(0)];
+  runMocInterior(state, seedPipe(reaches), friction, reaches);
+}
+// The "10-term convolution": Zielke's model with Kagawa's published 10-term set, on top of
+// quasi-steady λ as every unsteady model is; the cost of any 10-term convolution (Vardy–Brown
+// fits its terms per pipe, about 20 on the rig).
+void mocConvolution10(benchmark::State& state) {
+  const int reaches = static_cast<int>(state.range(0));
+  FrictionDefinition friction;
+  friction.model = FrictionModel::zielke;
+  friction.weights = "kagawa";
+  runMocInterior(state, seedPipe(reaches), friction, reaches);
+}
+BENCHMARK(mocConvolution10)->Name("BM_MocConvolution10Terms")->Arg(761)->Arg(10000)->ArgName("reaches");
+
 BENCHMARK(mocInterior)->Name("BM_MocInterior")->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {761, 10000}})->ArgNames({"model", "reaches"});
 
 // The reference rig, test 1 (dx = 0.02 m, 1 s, MOC): set-up and run, no file output, per model.

@@ -2,6 +2,7 @@
 #include "friction/unsteady_friction.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "surge/friction.hpp"
@@ -17,7 +18,6 @@ ConvolutionFriction::ConvolutionFriction(const ExponentialSum& weighting, Convol
       terms_(static_cast<int>(weighting.weights.size())),
       points_(points),
       lossPerFlow_(lossPerFlow),
-      change_(points, 0.0),
       state_(static_cast<std::size_t>(terms_) * points, 0.0) {
   for (int k = 0; k < terms_; ++k) {
     const double m = weighting.weights[k], nDt = weighting.exponents[k] * dimensionlessStep;
@@ -36,32 +36,56 @@ ConvolutionFriction::ConvolutionFriction(const ExponentialSum& weighting, Convol
 
 namespace {
 
-// y_k ← a_k y_k + b_k ΔQ and loss = scale · Σ_k y_k, term by term over all points (element-wise, so
-// every point sums its terms in the same order in any instruction set; see util/vector_clones.hpp).
+// Eight points in one value of GCC/Clang's vector extension (one AVX-512 register, two AVX2 or four
+// SSE ones in the other clones).
+typedef double PointBlock __attribute__((vector_size(64)));
+constexpr int kBlock = 8;
+
+// y_k ← a_k y_k + b_k ΔQ and loss = scale · Σ_k y_k. Blocks of eight points run through all terms with
+// ΔQ and the running sum in registers, so each term-point costs one load and one store of y_k (a
+// term-by-term sweep over all points also reloads and stores the sum). Every point still adds its
+// terms in the order k = 0, 1, …, as the scalar tail does: results are the same in any instruction
+// set (util/vector_clones.hpp).
 SURGE_HOT_LOOP void convolutionUpdate(int terms, int points, const double* __restrict decay,
                                       const double* __restrict gain, const double* __restrict flowNew,
-                                      const double* __restrict flowOld, double* __restrict change,
-                                      double* __restrict state, double* __restrict loss, double scale) {
-  for (int j = 0; j < points; ++j) {
-    change[j] = flowNew[j] - flowOld[j];
-    loss[j] = 0.0;
-  }
-  for (int k = 0; k < terms; ++k) {
-    const double a = decay[k], b = gain[k];
-    double* __restrict y = state + static_cast<std::size_t>(k) * points;
-    for (int j = 0; j < points; ++j) {
-      y[j] = a * y[j] + b * change[j];
-      loss[j] += y[j];
+                                      const double* __restrict flowOld, double* __restrict state,
+                                      double* __restrict loss, double scale) {
+  const std::size_t stride = static_cast<std::size_t>(points);
+  int j = 0;
+  for (; j + kBlock <= points; j += kBlock) {
+    // memcpy: the unaligned vector loads and stores (no alignment is assumed for the arrays).
+    PointBlock newer, older, sum = {};
+    std::memcpy(&newer, flowNew + j, sizeof newer);
+    std::memcpy(&older, flowOld + j, sizeof older);
+    const PointBlock change = newer - older;
+    for (int k = 0; k < terms; ++k) {
+      double* y = state + k * stride + j;
+      PointBlock history;
+      std::memcpy(&history, y, sizeof history);
+      history = decay[k] * history + gain[k] * change;
+      std::memcpy(y, &history, sizeof history);
+      sum += history;
     }
+    sum *= scale;
+    std::memcpy(loss + j, &sum, sizeof sum);
   }
-  for (int j = 0; j < points; ++j) loss[j] *= scale;
+  for (; j < points; ++j) {
+    const double change = flowNew[j] - flowOld[j];
+    double sum = 0.0;
+    for (int k = 0; k < terms; ++k) {
+      double& y = state[k * stride + j];
+      y = decay[k] * y + gain[k] * change;
+      sum += y;
+    }
+    loss[j] = sum * scale;
+  }
 }
 
 }  // namespace
 
 void ConvolutionFriction::update(const double* flowNew, const double* flowOld) {
-  convolutionUpdate(terms_, points_, decay_.data(), gain_.data(), flowNew, flowOld, change_.data(), state_.data(),
-                    headLoss_.data(), lossPerFlow_);
+  convolutionUpdate(terms_, points_, decay_.data(), gain_.data(), flowNew, flowOld, state_.data(), headLoss_.data(),
+                    lossPerFlow_);
 }
 
 std::string ConvolutionFriction::describe() const {

@@ -48,7 +48,6 @@ class ConvolutionFriction final : public UnsteadyFriction {
   int terms_, points_;
   double lossPerFlow_;
   std::vector<double> decay_, gain_;  // a_k, b_k
-  std::vector<double> change_;        // ΔQ of the step, scratch
   std::vector<double> state_;         // [term][point]
 };
 

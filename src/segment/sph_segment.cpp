@@ -147,6 +147,60 @@ SURGE_HOT_LOOP static void momentumKernel(const Steady& steady, int first, int l
   }
 }
 
+// The interior of the default stencil (K = 2), the loop that carries almost all the work. The CSPM
+// interior gradient row is antisymmetric (w_{−k} = −w_k, centre weight Σ of the others, zero in exact
+// arithmetic), so Σ_m w_m f_{i−K+m} = w_1 (f_{i+1} − f_{i−1}) + w_2 (f_{i+2} − f_{i−2}): two products,
+// not five. kPlain: the stage is the whole step (a = 0, b = 1: forward and symplectic Euler), so the
+// blend with the base level is skipped; kQuadratic: β ≠ 0, else the pair flux is linear in the
+// approach speed. Each variant is one compiled loop, selected once per stage.
+// max(x, 0) in the select form the vector max instruction implements.
+inline double positivePart(double x) { return x > 0.0 ? x : 0.0; }
+
+template <class Steady, bool kUnsteady, bool kPlain, bool kQuadratic>
+SURGE_HOT_LOOP static void momentumInterior(const Steady& steady, int first, int last, double w1, double w2,
+                                            double linear1, double linear2, double quadratic1, double quadratic2,
+                                            double momentumRate, double unsteadyRate, double frictionFactor,
+                                            const double* J, const double* __restrict H, const double* __restrict Q,
+                                            const double* __restrict base, double a, double b, double* __restrict out) {
+  for (int i = first; i <= last; ++i) {
+    const double gradient = w1 * (H[i + 1] - H[i - 1]) + w2 * (H[i + 2] - H[i - 2]);
+    // Approach speeds of the pairs (i−k, i) and (i, i+k): Q_left − Q_right when positive.
+    const double inLeft1 = positivePart(Q[i - 1] - Q[i]), outRight1 = positivePart(Q[i] - Q[i + 1]);
+    const double inLeft2 = positivePart(Q[i - 2] - Q[i]), outRight2 = positivePart(Q[i] - Q[i + 2]);
+    double viscous;
+    if constexpr (kQuadratic) {
+      viscous = (inLeft1 * (linear1 + quadratic1 * inLeft1) - outRight1 * (linear1 + quadratic1 * outRight1)) +
+                (inLeft2 * (linear2 + quadratic2 * inLeft2) - outRight2 * (linear2 + quadratic2 * outRight2));
+    } else {
+      // Products before the difference: GCC turns `x − max(y, 0)` into a branch, which stops vectorisation.
+      viscous = (linear1 * inLeft1 + linear2 * inLeft2) - (linear1 * outRight1 + linear2 * outRight2);
+    }
+    double next = Q[i] - momentumRate * gradient + viscous;
+    if constexpr (kUnsteady) next -= unsteadyRate * J[i];
+    if constexpr (!std::is_same_v<Steady, NoSteadyFriction>) next /= 1.0 + frictionFactor * steady.impedance(Q[i]);
+    if constexpr (kPlain) {
+      out[i] = next;
+    } else {
+      out[i] = a * base[i] + b * next;
+    }
+  }
+}
+
+template <bool kPlain>
+SURGE_HOT_LOOP static void continuityInterior(int first, int last, double w1, double w2, double headRate,
+                                              const double* __restrict Hs, const double* __restrict Q,
+                                              const double* __restrict base, double a, double b,
+                                              double* __restrict out) {
+  for (int i = first; i <= last; ++i) {
+    const double gradient = w1 * (Q[i + 1] - Q[i - 1]) + w2 * (Q[i + 2] - Q[i - 2]);
+    if constexpr (kPlain) {
+      out[i] = Hs[i] - headRate * gradient;
+    } else {
+      out[i] = a * base[i] + b * (Hs[i] - headRate * gradient);
+    }
+  }
+}
+
 template <class Steady, bool kUnsteady>
 void SphSegment::momentumStage(const Steady& steady, const double* H, const double* Q, const double* base, double a,
                                double b, double* out) const {
@@ -165,9 +219,17 @@ void SphSegment::momentumStage(const Steady& steady, const double* H, const doub
   }
   // Interior: one fixed stencil, every neighbour in range.
   if (K == kDefaultHalfWidth) {
-    momentumKernel<Steady, kUnsteady, kDefaultHalfWidth, false>(steady, K, n - K, K, stencils_.gradientRow(K), vl, vq, n,
-                                                         momentumRate_, unsteadyRate_, frictionFactor_, J, H, Q,
-                                                         base, a, b, out);
+    const double* w = stencils_.gradientRow(K);
+    auto interior = [&]<bool kPlain, bool kQuadratic>() {
+      momentumInterior<Steady, kUnsteady, kPlain, kQuadratic>(steady, K, n - K, w[K + 1], w[K + 2], vl[1], vl[2], vq[1],
+                                                              vq[2], momentumRate_, unsteadyRate_, frictionFactor_, J,
+                                                              H, Q, base, a, b, out);
+    };
+    const bool plain = a == 0.0 && b == 1.0, quadratic = parameters_.settings.beta != 0.0;
+    if (plain && quadratic) interior.template operator()<true, true>();
+    if (plain && !quadratic) interior.template operator()<true, false>();
+    if (!plain && quadratic) interior.template operator()<false, true>();
+    if (!plain && !quadratic) interior.template operator()<false, false>();
   } else {
     momentumKernel<Steady, kUnsteady, 0, false>(steady, K, n - K, K, stencils_.gradientRow(K), vl, vq, n, momentumRate_,
                                          unsteadyRate_, frictionFactor_, J, H, Q, base, a, b, out);
@@ -203,7 +265,12 @@ void SphSegment::continuityStage(const double* Hs, const double* Q, const double
     continuityKernel<0, true>(i, i, K, stencils_.gradientRow(i), n, headRate_, Hs, Q, base, a, b, out);
   }
   if (K == kDefaultHalfWidth) {
-    continuityKernel<kDefaultHalfWidth, false>(K, n - K, K, stencils_.gradientRow(K), n, headRate_, Hs, Q, base, a, b, out);
+    const double* w = stencils_.gradientRow(K);
+    if (a == 0.0 && b == 1.0) {
+      continuityInterior<true>(K, n - K, w[K + 1], w[K + 2], headRate_, Hs, Q, base, a, b, out);
+    } else {
+      continuityInterior<false>(K, n - K, w[K + 1], w[K + 2], headRate_, Hs, Q, base, a, b, out);
+    }
   } else {
     continuityKernel<0, false>(K, n - K, K, stencils_.gradientRow(K), n, headRate_, Hs, Q, base, a, b, out);
   }

@@ -4,7 +4,27 @@
 #include <algorithm>
 #include <cmath>
 
+#include "util/vector_clones.hpp"
+
 namespace surge {
+namespace {
+
+// Σ heads over a pipe's points in eight interleaved partial sums, added in a fixed order. One running
+// sum is a chain of dependent additions the compiler may not reorder (no -ffast-math), and this pass
+// ran at every sampled step: it was 14 % of the reference run. Eight lanes vectorise and the fixed
+// order keeps the result the same on every machine and clone.
+SURGE_HOT_LOOP double sumOfHeads(const double* __restrict heads, std::size_t count) {
+  constexpr std::size_t kLanes = 8;
+  double lanes[kLanes] = {};
+  std::size_t i = 0;
+  for (; i + kLanes <= count; i += kLanes) {
+    for (std::size_t lane = 0; lane < kLanes; ++lane) lanes[lane] += heads[i + lane];
+  }
+  for (std::size_t lane = 0; i < count; ++i, ++lane) lanes[lane] += heads[i];
+  return ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
+}
+
+}  // namespace
 
 MassBalance::MassBalance(std::vector<double> storage, const std::vector<std::unique_ptr<PipeSegment>>& segments,
                          double dt)
@@ -17,8 +37,8 @@ double MassBalance::storedVolume(const std::vector<std::unique_ptr<PipeSegment>>
   double volume = 0.0;
   for (std::size_t p = 0; p < segments.size(); ++p) {
     const std::vector<double>& heads = segments[p]->heads();
-    double sum = 0.5 * (heads.front() + heads.back());
-    for (std::size_t i = 1; i + 1 < heads.size(); ++i) sum += heads[i];
+    // Trapezoidal rule in x: every point at full weight, the two ends at half.
+    const double sum = sumOfHeads(heads.data(), heads.size()) - 0.5 * (heads.front() + heads.back());
     volume += storage_[p] * sum;
   }
   return volume;

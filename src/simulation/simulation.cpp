@@ -19,6 +19,7 @@
 #include "segment/sph_segment.hpp"
 #include "simulation/mass_balance.hpp"
 #include "simulation/recorder.hpp"
+#include "simulation/state_scan.hpp"
 #include "surge/friction.hpp"
 #include "surge/valve_maneuver.hpp"
 
@@ -266,16 +267,14 @@ struct Simulation::Impl {
   // The pipe with a non-finite value, else the one whose head exceeds the bound the most; −1 if none.
   int worstPipe() const {
     int worst = -1;
-    double worstExcess = 1.0;
+    double worstHead = headBound;
     for (std::size_t p = 0; p < segments.size(); ++p) {
-      for (double value : segments[p]->flows()) {
-        if (!std::isfinite(value)) return static_cast<int>(p);
-      }
-      for (double head : segments[p]->heads()) {
-        if (!std::isfinite(head)) return static_cast<int>(p);
-        const double excess = std::abs(head) / headBound;
-        if (excess > worstExcess) worstExcess = excess, worst = static_cast<int>(p);
-      }
+      const std::vector<double>& flows = segments[p]->flows();
+      const std::vector<double>& heads = segments[p]->heads();
+      const ScanResult flow = scanValues(flows.data(), flows.size());
+      const ScanResult head = scanValues(heads.data(), heads.size());
+      if (!flow.finite || !head.finite) return static_cast<int>(p);
+      if (head.largest > worstHead) worstHead = head.largest, worst = static_cast<int>(p);
     }
     return worst;
   }

@@ -1,11 +1,13 @@
-// Hot loops compiled twice, for AVX2 and for baseline x86-64, with the choice made once at load time
-// (GCC/Clang function multi-versioning). The loops are element-wise and built with
-// -ffp-contract=off, so both clones round every operation the same way: results are bitwise identical
-// whichever runs (the golden tests hold on any machine), only the speed differs.
+// Hot loops compiled three times, for AVX-512, AVX2 and baseline x86-64, with the choice made once at
+// load time (GCC/Clang function multi-versioning). The loops are element-wise (reductions keep a
+// fixed lane order written in the source) and built with -ffp-contract=off, so every clone rounds
+// every operation the same way: results are bitwise identical whichever runs (the golden tests hold
+// on any machine), only the speed differs. AVX-512 halves the instructions again on machines that
+// have it (docs/performance.md).
 #pragma once
 
 #if defined(SURGE_VECTOR_CLONES) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SURGE_HOT_LOOP __attribute__((target_clones("avx2", "default")))
+#define SURGE_HOT_LOOP __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define SURGE_HOT_LOOP
 #endif
