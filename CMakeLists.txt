@@ -55,6 +55,7 @@ add_library(surge
   src/steady/steady_state.cpp
   src/node/valve_maneuver.cpp
   src/segment/moc_segment.cpp
+  src/segment/moc_interpolating_segment.cpp
   src/segment/sph_kernel.cpp
   src/segment/sph_segment.cpp
   src/segment/sph_settings.cpp

@@ -1,8 +1,8 @@
 # A very short pipe (a 1.5 m fitting) between two long ones. The fitting asks for dx = 0.25 m, six
-# reaches of 0.25 ms travel time, so it limits Δt (`limiting_pipe` in summary.json); the long pipes
-# are refined to Courant 1 at that Δt: `upstream` exactly (400 reaches), `downstream` with a
-# wave-speed adjustment of −0.12 % (267 reaches). Given dx = 0.5 m like the others, the fitting would
-# get 4 reaches at Δt = 0.417 ms and a −10 % adjustment: check `wave_speed_adjustment` on short pipes.
+# reaches of 0.25 ms travel time, so it limits Δt (`limiting_pipe` in summary.json). At that Δt the
+# downstream pipe would need a −0.12 % wave-speed adjustment; the planner instead takes Δt = 1/6000 s
+# (2/3 of it, docs/theory.md §4), where all three pipes are exact: 600, 9 and 400 reaches at
+# Courant 1. Check `wave_speed_adjustment` and `time_step_plan` in summary.json on short pipes.
 name: short_pipe
 description: long pipe, 1.5 m fitting, long pipe, valve closing in 50 ms
 simulation:

@@ -20,6 +20,10 @@ enum class FrictionModel { none, steady, quasi_steady, zielke, vardy_brown, vard
 enum class ConvolutionUpdate { trikha, vitkovsky, exact_linear };
 // Vardy–Brown's two fits: smooth pipe (2003) and fully rough pipe (2004).
 enum class PipeWall { smooth, rough };
+// How an MOC pipe meets the network's Δt: `none` runs it at Courant 1 with its wave speed adjusted to
+// L/(NΔt); `space_line` keeps its wave speed and runs at Courant c Δt/Δx ≤ 1, interpolating the feet
+// of the characteristics linearly between grid points (Wylie & Streeter; docs/theory.md §4).
+enum class MocInterpolation { none, space_line };
 
 const char* solverName(SolverKind solver);
 const char* frictionName(FrictionModel friction);
@@ -33,6 +37,9 @@ std::vector<std::string> knownConvolutionUpdateNames();
 const char* pipeWallName(PipeWall wall);
 std::optional<PipeWall> pipeWallFromName(const std::string& name);
 std::vector<std::string> knownPipeWallNames();
+const char* mocInterpolationName(MocInterpolation interpolation);
+std::optional<MocInterpolation> mocInterpolationFromName(const std::string& name);
+std::vector<std::string> knownMocInterpolationNames();
 
 // The friction of one pipe: a model and the options that model reads (ignored by the others, and
 // rejected in YAML where they do not apply).
@@ -101,6 +108,8 @@ struct PipeDefinition {
   std::optional<SphSettings> sph;              // SPH options; falls back to defaults.sph
   std::optional<double> dx;               // m, requested grid spacing
   std::optional<int> reaches;             // or the number of reaches directly
+  MocInterpolation interpolation = MocInterpolation::none;  // `moc: {interpolation: ...}`
+  SourceLocation interpolationLocation;   // of that key (unset when not given)
   SourceLocation location;
   SourceLocation startNodeLocation;
   SourceLocation endNodeLocation;
@@ -149,6 +158,13 @@ struct NetworkDefinition {
   const NodeDefinition* findNode(const std::string& nodeName) const;
   const PipeDefinition* findPipe(const std::string& pipeName) const;
   SolverKind solverOf(const PipeDefinition& pipe) const { return pipe.solver.value_or(defaultSolver); }
+  // An MOC pipe at Courant 1 whose wave speed is adjusted to the network's Δt.
+  bool isCourantOneMoc(const PipeDefinition& pipe) const {
+    return solverOf(pipe) == SolverKind::moc && pipe.interpolation == MocInterpolation::none;
+  }
+  bool isInterpolatedMoc(const PipeDefinition& pipe) const {
+    return solverOf(pipe) == SolverKind::moc && pipe.interpolation != MocInterpolation::none;
+  }
   const SphSettings& sphOf(const PipeDefinition& pipe) const { return pipe.sph ? *pipe.sph : defaultSph; }
   const FrictionDefinition& frictionOf(const PipeDefinition& pipe) const {
     return pipe.friction ? *pipe.friction : defaultFriction;

@@ -63,6 +63,14 @@ std::string summaryJson(const Simulation& simulation) {
   summary["time_step"] = plan.dt;
   summary["steps"] = simulation.stepsTaken();
   summary["limiting_pipe"] = plan.limitingPipe;
+  // How Δt was chosen and how far the Courant-1 MOC pipes are from their input wave speeds
+  // (docs/theory.md §4, docs/cli.md).
+  summary["time_step_plan"] = {{"rule", network.timeStep.dt ? "dt" : "courant"},
+                               {"largest_allowed_time_step", plan.largestAllowedDt},
+                               {"candidates_evaluated", plan.candidatesEvaluated},
+                               {"largest_wave_speed_adjustment", plan.largestAdjustment},
+                               {"largest_wave_speed_adjustment_pipe", plan.largestAdjustmentPipe},
+                               {"max_wave_speed_adjustment", plan.adjustmentBound}};
   summary["wall_seconds"] = simulation.wallSeconds();
   const MassBalanceReport& balance = simulation.massBalance();
   // Stored-volume change against integrated net inflow over the run (docs/theory.md §Verification).
@@ -109,6 +117,7 @@ std::string summaryJson(const Simulation& simulation) {
                                     {"courant", grid.courant},
                                     {"initial_flow", steady.pipeFlow[p]},
                                     {"initial_reynolds_number", reynolds}};
+    if (network.solverOf(pipe) == SolverKind::moc) entry["moc_interpolation"] = mocInterpolationName(pipe.interpolation);
     const PipeFrictionInfo& friction = simulation.pipeFriction(static_cast<int>(p));
     if (reynolds >= 1.0 && friction.steadyPart != "none") {
       entry["initial_friction_factor"] = swameeFrictionFactor(reynolds, pipe.roughness / pipe.diameter);

@@ -496,13 +496,32 @@ std::optional<SphSettings> readSph(ReadContext& context, MapReader& owner, const
   return settings;
 }
 
+// `moc: {interpolation: none | space_line}` on a pipe (docs/yaml-reference.md, theory.md §4).
+void readMocOptions(ReadContext& context, MapReader& owner, const std::string& ownerLabel, SolverKind solver,
+                    PipeDefinition& pipe) {
+  if (!owner.has("moc")) {
+    if (owner.blank("moc")) owner.missing("moc", "a mapping with 'interpolation'");
+    return;
+  }
+  MapReader reader(context, owner.node("moc"), "the moc options of " + ownerLabel, {"interpolation"});
+  if (!reader.valid()) return;
+  pipe.interpolationLocation = reader.locationOf("interpolation");
+  pipe.interpolation = reader.choice<MocInterpolation>("interpolation", mocInterpolationFromName, knownMocInterpolationNames())
+                           .value_or(MocInterpolation::none);
+  if (solver == SolverKind::sph && pipe.interpolation != MocInterpolation::none) {
+    context.error(reader.node("interpolation"), "SPH " + ownerLabel +
+                                                    " gives 'moc: {interpolation: ...}' (expected it on an MOC pipe "
+                                                    "only; an SPH pipe always runs at its own Courant number)");
+  }
+}
+
 void readPipe(ReadContext& context, const YAML::Node& yaml, NetworkDefinition& network) {
   PipeDefinition pipe;
   pipe.location = context.at(yaml);
   const std::string label = hasPlainName(yaml) ? "pipe '" + yaml["name"].Scalar() + "'" : "a pipe";
   MapReader reader(context, yaml, label,
                    {"name", "from", "to", "length", "diameter", "wave_speed", "roughness", "solver", "friction", "sph",
-                    "dx", "reaches"});
+                    "dx", "reaches", "moc"});
   if (!reader.valid()) return;
   pipe.name = reader.name("name", true, true).value_or("");
   pipe.startNode = reader.name("from", true, false).value_or("");
@@ -516,6 +535,7 @@ void readPipe(ReadContext& context, const YAML::Node& yaml, NetworkDefinition& n
   pipe.solver = reader.choice<SolverKind>("solver", solverFromName, knownSolverNames());
   pipe.friction = readFriction(context, reader, label);
   pipe.sph = readSph(context, reader, label, network.defaultSph);
+  readMocOptions(context, reader, label, pipe.solver.value_or(network.defaultSolver), pipe);
   pipe.dx = reader.number("dx", false, Sign::positive, "m");
   pipe.reaches = reader.positiveInteger("reaches");
   if (reader.has("dx") && reader.has("reaches")) {

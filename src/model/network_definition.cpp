@@ -77,6 +77,18 @@ std::optional<PipeWall> pipeWallFromName(const std::string& name) {
 
 std::vector<std::string> knownPipeWallNames() { return {"smooth", "rough"}; }
 
+const char* mocInterpolationName(MocInterpolation interpolation) {
+  return interpolation == MocInterpolation::space_line ? "space_line" : "none";
+}
+
+std::optional<MocInterpolation> mocInterpolationFromName(const std::string& name) {
+  if (name == "none") return MocInterpolation::none;
+  if (name == "space_line") return MocInterpolation::space_line;
+  return std::nullopt;
+}
+
+std::vector<std::string> knownMocInterpolationNames() { return {"none", "space_line"}; }
+
 bool hasSteadyPart(FrictionModel model) { return model != FrictionModel::none; }
 bool hasUnsteadyPart(FrictionModel model) { return isConvolution(model) || model == FrictionModel::iab; }
 ConvolutionUpdate updateOf(const FrictionDefinition& friction) {

@@ -118,7 +118,8 @@ void validateNetwork(const NetworkDefinition& network) {
                                            "or 'dx' under defaults; with simulation.time_step.dt only MOC pipes "
                                            "take their grid from Δt)");
     }
-    if (!gridFromCourant && network.solverOf(pipe) == SolverKind::moc && (pipe.dx || pipe.reaches)) {
+    // An interpolated MOC pipe keeps its own grid under `dt` too (without one it takes floor(L/(cΔt))).
+    if (!gridFromCourant && network.isCourantOneMoc(pipe) && (pipe.dx || pipe.reaches)) {
       diagnostics.error(pipe.location, "MOC pipe '" + pipe.name + "' gives '" + (pipe.dx ? "dx" : "reaches") +
                                            "', but simulation.time_step.dt sets its grid (N = round(L/(cΔt)) at "
                                            "Courant 1) (expected either time_step.courant with a grid size, or dt "

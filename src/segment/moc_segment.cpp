@@ -7,6 +7,14 @@
 
 namespace surge {
 
+SURGE_HOT_LOOP void quasiSteadyImpedance(int points, double scale, double reynoldsPerFlow, const double* __restrict values,
+                                         const double* __restrict slopes, const double* __restrict Q,
+                                         double* __restrict F) {
+  for (int i = 0; i < points; ++i) {
+    F[i] = scale * FrictionFactorTable::lookup(values, slopes, std::abs(Q[i]) * reynoldsPerFlow);
+  }
+}
+
 MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<UnsteadyFriction> unsteadyFriction,
                        double startHead, double endHead, double flow)
     : parameters_(parameters), unsteadyFriction_(std::move(unsteadyFriction)) {
@@ -61,15 +69,6 @@ SURGE_HOT_LOOP void mocInterior(int n, double B, double quadratic, double linear
       Qn[i] = q;
       Hn[i] = Cp - Bp * q;
     }
-  }
-}
-
-// Quasi-steady friction impedance F = scale · λRe(|Q| d/(Aν)) at every point.
-SURGE_HOT_LOOP void quasiSteadyImpedance(int points, double scale, double reynoldsPerFlow, const double* __restrict values,
-                                         const double* __restrict slopes, const double* __restrict Q,
-                                         double* __restrict F) {
-  for (int i = 0; i < points; ++i) {
-    F[i] = scale * FrictionFactorTable::lookup(values, slopes, std::abs(Q[i]) * reynoldsPerFlow);
   }
 }
 

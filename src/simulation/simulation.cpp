@@ -15,6 +15,7 @@
 #include "node/junction.hpp"
 #include "node/reservoir.hpp"
 #include "friction/pipe_friction.hpp"
+#include "segment/moc_interpolating_segment.hpp"
 #include "segment/moc_segment.hpp"
 #include "segment/sph_segment.hpp"
 #include "simulation/mass_balance.hpp"
@@ -80,23 +81,65 @@ struct Simulation::Impl {
     }
   }
 
-  // An MOC pipe runs at Courant 1 with its wave speed adjusted to L/(NΔt); beyond the bound that is
-  // no longer the pipe the user described (a slowed pipe changes impedance and timing), so refuse it
-  // with the pipe's location and what would work.
+  // A Courant-1 MOC pipe runs with its wave speed adjusted to L/(NΔt); beyond the bound that is no
+  // longer the pipe the user described (a slowed pipe changes impedance and timing), so refuse it with
+  // the pipe's location, the largest Δt that would work for it and the alternatives. An interpolated
+  // MOC pipe keeps its wave speed but needs Courant ≤ 1 and a friction model without history state.
   void checkWaveSpeedAdjustments(DiagnosticList& diagnostics) const {
     const double bound = network.timeStep.maxWaveSpeedAdjustment;
     for (std::size_t p = 0; p < network.pipes.size(); ++p) {
       const PipeDefinition& pipe = network.pipes[p];
       const PipeGrid& grid = plan.pipes[p];
-      if (network.solverOf(pipe) != SolverKind::moc || std::abs(grid.waveSpeedAdjustment) <= bound) continue;
-      const double travel = pipe.length / pipe.waveSpeed;  // s, L/c: Δt of a single reach
+      if (network.isInterpolatedMoc(pipe)) {
+        checkInterpolatedPipe(pipe, grid, diagnostics);
+        continue;
+      }
+      if (!network.isCourantOneMoc(pipe) || std::abs(grid.waveSpeedAdjustment) <= bound) continue;
+      const double travel = pipe.length / pipe.waveSpeed;  // s, L/c: Δt of a single exact reach
+      const WorkingTimeStep working = largestWorkingTimeStep(travel, plan.dt, bound);
       std::ostringstream message;
-      message << "MOC pipe '" << pipe.name << "' would need its wave speed adjusted by "
-              << 100.0 * grid.waveSpeedAdjustment << " % (" << grid.reaches << " reach(es) of Δt = " << plan.dt
-              << " s for L/c = " << travel << " s), beyond the bound of " << 100.0 * bound
-              << " % (expected a Δt close to L/(N c) for a whole N, e.g. Δt ≤ " << travel
-              << " s, a smaller dx on the limiting pipe, or simulation.time_step.max_wave_speed_adjustment)";
+      message << "MOC pipe '" << pipe.name << "' (L = " << pipe.length << " m, c = " << pipe.waveSpeed
+              << " m/s, L/c = " << travel << " s) ";
+      if (travel < plan.dt * (1.0 - bound)) {
+        message << "is too short for one reach at Δt = " << plan.dt << " s: L/c < Δt·(1 − " << bound
+                << "), so its one reach would run at c' = L/Δt = " << grid.waveSpeed << " m/s, a wave-speed adjustment of "
+                << 100.0 * grid.waveSpeedAdjustment << " %, beyond the bound of " << 100.0 * bound
+                << " % (expected Δt ≤ L/(c·(1 − " << bound << ")) = " << working.dt
+                << " s, the largest Δt that keeps one reach within the bound; or the Courant rule (time_step: "
+                   "{courant: 1}), which lets the shortest pipe set Δt; or max_wave_speed_adjustment ≥ "
+                << -grid.waveSpeedAdjustment << "; 'moc: {interpolation: space_line}' would need Δt ≤ L/c too)";
+      } else {
+        message << "would need its wave speed adjusted by " << 100.0 * grid.waveSpeedAdjustment << " % ("
+                << grid.reaches << " reach(es) at Δt = " << plan.dt << " s), beyond the bound of " << 100.0 * bound
+                << " % (expected a Δt at which L/(N c Δt) is within the bound for a whole N: the largest is Δt = "
+                << working.dt << " s with " << working.reaches << " reach(es)"
+                << (plan.limitingPipe.empty() ? "" : ", e.g. through a smaller dx on the limiting pipe '" + plan.limitingPipe + "'")
+                << "; or 'moc: {interpolation: space_line}' on the pipe to keep its wave speed at Courant < 1; or a "
+                   "larger simulation.time_step.max_wave_speed_adjustment)";
+      }
       diagnostics.error(pipe.location, message.str());
+    }
+  }
+
+  // Space-line interpolation needs the feet of the characteristics within one reach (Courant ≤ 1),
+  // and friction without a history state at the grid points (docs/theory.md §4).
+  void checkInterpolatedPipe(const PipeDefinition& pipe, const PipeGrid& grid, DiagnosticList& diagnostics) const {
+    // 1e-12: Δt from the Courant rule reproduces Δx/c only up to round-off.
+    if (grid.courant > 1.0 + 1e-12) {
+      std::ostringstream message;
+      message << "MOC pipe '" << pipe.name << "' with space-line interpolation would run at Courant number "
+              << grid.courant << " (c Δt/Δx with Δx = " << grid.dx << " m, Δt = " << plan.dt
+              << " s) (expected Courant ≤ 1: Δt ≤ Δx/c = " << grid.dx / pipe.waveSpeed << " s, or a larger dx; "
+              << "never beyond Δt = L/c = " << pipe.length / pipe.waveSpeed << " s, one reach)";
+      diagnostics.error(pipe.interpolationLocation, message.str());
+    }
+    const FrictionModel model = network.frictionOf(pipe).model;
+    if (hasUnsteadyPart(model)) {
+      diagnostics.error(pipe.interpolationLocation,
+                        "MOC pipe '" + pipe.name + "' with space-line interpolation cannot use friction '" +
+                            frictionName(model) +
+                            "' (expected none, steady or quasi_steady: unsteady friction keeps its history at grid "
+                            "points, which the characteristics reach only at Courant 1; remove the interpolation)");
     }
   }
 
@@ -109,12 +152,24 @@ struct Simulation::Impl {
       const PipeGrid& grid = plan.pipes[p];
       const double area = std::numbers::pi * pipe.diameter * pipe.diameter / 4.0;
       const double flow = steady.pipeFlow[p];
+      // An interpolated pipe's characteristics run cΔt = Cr·Δx, so its friction is per that length.
+      const double frictionLength = grid.interpolated ? grid.courant * grid.dx : grid.dx;
       PipeFriction friction = buildPipeFriction(
           pipe, network.frictionOf(pipe), network.fluid,
-          {grid.dx, plan.dt, grid.waveSpeed, network.duration, grid.reaches + 1}, flow, frictionTables);
+          {frictionLength, plan.dt, grid.waveSpeed, network.duration, grid.reaches + 1}, flow, frictionTables);
       frictionInfo.push_back(friction.info);
       const double startHead = steady.nodeHead[network.findNode(pipe.startNode) - network.nodes.data()];
       const double endHead = steady.nodeHead[network.findNode(pipe.endNode) - network.nodes.data()];
+      if (grid.interpolated) {
+        if (friction.unsteady) {  // refused in checkWaveSpeedAdjustments
+          segments.push_back(nullptr);
+          continue;
+        }
+        MocInterpolatingParameters parameters{grid.reaches, grid.waveSpeed / (g * area), std::min(grid.courant, 1.0),
+                                              friction.steady};
+        segments.push_back(std::make_unique<MocInterpolatingSegment>(parameters, startHead, endHead, flow));
+        continue;
+      }
       if (network.solverOf(pipe) == SolverKind::moc) {
         MocSegmentParameters parameters;
         parameters.reaches = grid.reaches;

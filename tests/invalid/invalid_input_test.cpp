@@ -117,6 +117,27 @@ const std::vector<InvalidCase> kCases = {
     {"unconnected_node.yaml", {{14, 5, "node 'spare' is not connected to any pipe (expected at least one pipe)"}}},
     {"no_reservoir.yaml", {{1, 1, "no node fixes the head (expected at least one reservoir)"}}},
     {"dead_end_two_pipes.yaml", {{11, 5, "dead_end 'cap' has 2 pipes (expected exactly one; use a junction)"}}},
+    {"interpolation_option_errors.yaml",
+     {{12, 27, "SPH pipe 'particles' gives 'moc: {interpolation: ...}' (expected it on an MOC pipe only"},
+      {14, 27, "unknown interpolation 'spaceline' in the moc options of pipe 'misspelt'; did you mean 'space_line'? (expected one of: none, space_line)"}}},
+    // Set-up of the simulation: the time-step plan.
+    {"pipe_too_short_for_fixed_dt.yaml",
+     {{14, 5, "MOC pipe 'short' (L = 0.3 m, c = 1000 m/s, L/c = 0.0003 s) is too short for one reach at Δt = 0.001 s: "
+              "L/c < Δt·(1 − 0.05), so its one reach would run at c' = L/Δt = 300 m/s, a wave-speed adjustment of -70 %, "
+              "beyond the bound of 5 % (expected Δt ≤ L/(c·(1 − 0.05)) = 0.000315789 s, the largest Δt that keeps one "
+              "reach within the bound"}}},
+    {"adjustment_beyond_bound.yaml",
+     {{13, 5, "MOC pipe 'first' (L = 1.5 m, c = 1000 m/s, L/c = 0.0015 s) would need its wave speed adjusted by -25 % "
+              "(2 reach(es) at Δt = 0.001 s), beyond the bound of 5 % (expected a Δt at which L/(N c Δt) is within the "
+              "bound for a whole N: the largest is Δt = 0.000789474 s with 2 reach(es); or 'moc: {interpolation: space_line}'"},
+      {14, 5, "MOC pipe 'second' (L = 4.4 m, c = 1000 m/s, L/c = 0.0044 s) would need its wave speed adjusted by 10 % "
+              "(4 reach(es) at Δt = 0.001 s), beyond the bound of 5 % (expected a Δt at which L/(N c Δt) is within the "
+              "bound for a whole N: the largest is Δt = 0.000926316 s with 5 reach(es)"}}},
+    {"interpolation_needs_courant_one.yaml",
+     {{13, 27, "MOC pipe 'coarse' with space-line interpolation would run at Courant number 2 (c Δt/Δx with Δx = 1 m, "
+               "Δt = 0.002 s) (expected Courant ≤ 1: Δt ≤ Δx/c = 0.001 s, or a larger dx; never beyond Δt = L/c = 0.1 s"},
+      {15, 27, "MOC pipe 'history' with space-line interpolation cannot use friction 'zielke' (expected none, steady or "
+               "quasi_steady: unsteady friction keeps its history at grid points"}}},
     {"no_grid_size.yaml", {{9, 5, "pipe 'main' has no grid size (expected 'dx' in m or 'reaches' on the pipe"}}},
     {"table_not_starting_at_one.yaml",
      {{13, 7, "the maneuver table of node 'valve' starts at opening 0.5 (expected its first point at opening 1"}}},
@@ -142,10 +163,12 @@ const std::vector<InvalidCase> kCases = {
       {20, 34, "pipe 'sixth' runs from node 'mid' to itself"}}},
 };
 
-// The diagnostics of loading `path`; fails the test when the file loads or throws anything else.
+// The diagnostics of loading `path` and setting up its simulation (the time-step plan, steady state
+// and segments report what only shows then, as `surge check` does); fails the test when the file is
+// accepted or throws anything else.
 std::vector<surge::Diagnostic> diagnosticsOf(const std::string& path) {
   try {
-    surge::loadNetworkFile(path);
+    const surge::Simulation simulation(surge::loadNetworkFile(path));
   } catch (const surge::InputError& error) {
     return error.diagnostics();
   }

@@ -141,7 +141,7 @@ TEST_F(RegressCommand, DifferentColumnsOrTimesAreErrorsNamingTheFile) {
   writeText(goldenFile(), original.substr(0, original.rfind('\n', original.size() - 2) + 1));  // last row dropped
   compared = compare();
   EXPECT_EQ(compared.exitCode, 1) << compared.output;
-  EXPECT_NE(compared.output.find(goldenFile().string() + ": error: the golden file has 660 samples, the run 661"),
+  EXPECT_NE(compared.output.find(goldenFile().string() + ": error: the golden file has 500 samples, the run 501"),
             std::string::npos)
       << compared.output;
 }
