@@ -189,10 +189,14 @@ std::string withTimeStep(const std::string& rule) {
 TEST(VeryShortPipe, UnderTheCourantRuleItSetsTheTimeStepAndAdjustmentsStayBounded) {
   Simulation simulation(testing::networkFromText(withTimeStep("{courant: 1.0}")));
   const TimeStepPlan& plan = simulation.plan();
-  // The short pipe asks for one reach of 0.3 m, so it limits Δt = 0.3 mm / c = 3e-4 s and the long
-  // pipes get round(333.3) = 333 reaches: adjustment +0.1 %, within 1/(2N) for every pipe.
+  // The short pipe asks for one reach of 0.3 m, so it limits Δt_max = 0.3 m / c = 3e-4 s, where the
+  // long pipes would get 333 reaches at +0.1 %; the minimiser (theory.md §4) may take a Δt down to
+  // Δt_max/2 that does better, and every adjustment stays within 1/(2N) for every pipe.
   EXPECT_EQ(plan.limitingPipe, "short");
-  EXPECT_NEAR(plan.dt, 3e-4, 1e-15);
+  EXPECT_NEAR(plan.largestAllowedDt, 3e-4, 1e-15);
+  EXPECT_LE(plan.dt, plan.largestAllowedDt);
+  EXPECT_GE(plan.dt, 0.5 * plan.largestAllowedDt);
+  EXPECT_LE(plan.largestAdjustment, 100.0 / (333.0 * 0.3) - 1.0 + 1e-12);  // the old rule: 333 reaches, +0.1 %
   double largest = 0.0;
   for (const PipeGrid& grid : plan.pipes) {
     EXPECT_LE(std::abs(grid.waveSpeedAdjustment), 0.5 / grid.reaches + 1e-12);
@@ -202,10 +206,10 @@ TEST(VeryShortPipe, UnderTheCourantRuleItSetsTheTimeStepAndAdjustmentsStayBounde
   const double jump = stability::joukowskyHead(simulation, 2);
   const int valve = simulation.nodeIndex("valve");
   const HeadRange range = stability::runTracking(simulation, [&] {
-    // Until the front reaches `short` (333 steps), the valve sees the Joukowsky head of the
+    // Until the front reaches `short` (N_last steps), the valve sees the Joukowsky head of the
     // adjusted impedance B' = c'/(gA): exact at Courant 1.
     const long step = simulation.stepsTaken();
-    if (step > 1 && step < 333) {
+    if (step > 1 && step < plan.pipes[2].reaches) {
       ASSERT_NEAR(simulation.nodeHead(valve), 100.0 + jump * (1.0 + plan.pipes[2].waveSpeedAdjustment), 1e-9);
     }
   });
