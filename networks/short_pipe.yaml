@@ -1,8 +1,9 @@
 # A very short pipe (a 1.5 m fitting) between two long ones. The fitting asks for dx = 0.25 m, six
 # reaches of 0.25 ms travel time, so it limits Δt (`limiting_pipe` in summary.json). At that Δt the
-# downstream pipe would need a −0.12 % wave-speed adjustment; the planner instead takes Δt = 1/6000 s
-# (2/3 of it, docs/theory.md §4), where all three pipes are exact: 600, 9 and 400 reaches at
-# Courant 1. Check `wave_speed_adjustment` and `time_step_plan` in summary.json on short pipes.
+# downstream pipe needs a −0.12 % wave-speed adjustment. All three pipes would be exact at
+# Δt = 1/6000 s, 2/3 of it, but that is 50 % more steps, beyond the default search bracket
+# (time_step.max_step_reduction: 0.1, docs/theory.md §4): Δt_max is kept. Check
+# `wave_speed_adjustment` and `time_step_plan` in summary.json on short pipes.
 name: short_pipe
 description: long pipe, 1.5 m fitting, long pipe, valve closing in 50 ms
 simulation:

@@ -135,6 +135,9 @@ struct TimeStepDefinition {
   std::optional<double> courant;  // Δt = Cr · min over pipes of dx / c
   std::optional<double> dt;       // s, or Δt directly
   double maxWaveSpeedAdjustment = 0.05;  // -, largest |c'/c − 1| accepted for an MOC pipe
+  // -, how far below Δt_max the Courant rule may go to reduce the adjustments: Δt ≥ (1 − r) Δt_max,
+  // so a run costs at most 1/(1 − r) times the steps (docs/theory.md §4).
+  double maxStepReduction = 0.1;
   SourceLocation location;
 };
 

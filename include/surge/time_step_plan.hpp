@@ -32,7 +32,7 @@ struct TimeStepPlan {
 // Δt from the rule in simulation.time_step.
 // * `dt`: Δt = dt.
 // * Courant rule: Δt_max = Cr · min over pipes of dx_i / c_i with dx_i = L_i / round(L_i / requested dx_i);
-//   then Δt ∈ [Δt_max/2, Δt_max] is chosen among a bounded set of candidates (Δt_max and the Δt that
+//   then Δt ∈ [(1 − r) Δt_max, Δt_max] (r = max_step_reduction, 0.1 by default) is chosen among a bounded set of candidates (Δt_max and the Δt that
 //   make one of the shortest Courant-1 MOC pipes exact) to minimise the largest |wave-speed
 //   adjustment|, preferring the largest Δt among equals (docs/theory.md §4). Cost O(pipes × 257).
 // Each Courant-1 MOC pipe then gets the whole number of reaches N_i ≥ 1 closest to L_i/(c_i Δt) in

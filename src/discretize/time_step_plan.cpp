@@ -10,7 +10,7 @@ namespace {
 
 // The minimiser's candidate set: Δt_max plus, for each of the kShortPipes Courant-1 MOC pipes with the
 // fewest reaches at Δt_max (distinct travel times), the Δt = (L/c)/N that make it exact for the
-// kZerosPerPipe smallest N ≥ L/(c Δt_max) with Δt ≥ Δt_max/2. A pipe of N reaches can be off by up to
+// kZerosPerPipe smallest N ≥ L/(c Δt_max) with Δt ≥ (1 − r) Δt_max. A pipe of N reaches can be off by up to
 // 1/(2N+1), so the shortest pipes dominate the largest adjustment; the long ones stay within 1/(2N+1)
 // whatever Δt is. At most 1 + 8·32 = 257 candidates, each evaluated over all pipes.
 constexpr int kShortPipes = 8;
@@ -40,8 +40,8 @@ double largestAdjustmentAt(const std::vector<double>& travelTimes, double dt) {
   return largest;
 }
 
-// The candidates Δt ∈ [Δt_max/2, Δt_max], Δt_max first (see kShortPipes).
-std::vector<double> candidateTimeSteps(std::vector<double> travelTimes, double largestDt) {
+// The candidates Δt ∈ [(1 − r) Δt_max, Δt_max], Δt_max first (see kShortPipes), r = max_step_reduction.
+std::vector<double> candidateTimeSteps(std::vector<double> travelTimes, double largestDt, double reduction) {
   std::vector<double> candidates{largestDt};
   std::sort(travelTimes.begin(), travelTimes.end());
   travelTimes.erase(std::unique(travelTimes.begin(), travelTimes.end()), travelTimes.end());
@@ -52,7 +52,7 @@ std::vector<double> candidateTimeSteps(std::vector<double> travelTimes, double l
     for (double n = std::max(1.0, std::floor(travel / largestDt)); added < kZerosPerPipe; n += 1.0) {
       const double dt = travel / n;
       if (dt > largestDt) continue;  // the floor itself may lie above Δt_max
-      if (dt < 0.5 * largestDt) break;
+      if (dt < (1.0 - reduction) * largestDt) break;
       candidates.push_back(dt);
       ++added;
     }
@@ -122,7 +122,7 @@ TimeStepPlan planTimeSteps(const NetworkDefinition& network) {
     plan.largestAllowedDt = courant * smallest;
     // Every candidate is ≤ Δt_max, so no pipe is coarser than requested and no SPH or interpolated
     // pipe exceeds Cr; Δt_max comes first and wins ties, so an already exact network keeps it.
-    const std::vector<double> candidates = candidateTimeSteps(travelTimes, plan.largestAllowedDt);
+    const std::vector<double> candidates = candidateTimeSteps(travelTimes, plan.largestAllowedDt, network.timeStep.maxStepReduction);
     plan.candidatesEvaluated = static_cast<int>(candidates.size());
     plan.dt = candidates.front();
     double best = largestAdjustmentAt(travelTimes, plan.dt);

@@ -627,7 +627,7 @@ void readDocument(ReadContext& context, const YAML::Node& root, NetworkDefinitio
       if (simulation.blank("time_step")) simulation.missing("time_step", "a mapping with 'courant' or 'dt'");
       if (simulation.has("time_step")) {
         MapReader timeStep(context, simulation.node("time_step"), "simulation.time_step",
-                           {"courant", "dt", "max_wave_speed_adjustment"});
+                           {"courant", "dt", "max_wave_speed_adjustment", "max_step_reduction"});
         if (timeStep.valid()) {
           network.timeStep.location = timeStep.location();
           network.timeStep.courant = timeStep.number("courant", false, Sign::positive, "- (Courant number)");
@@ -635,6 +635,15 @@ void readDocument(ReadContext& context, const YAML::Node& root, NetworkDefinitio
           network.timeStep.maxWaveSpeedAdjustment =
               timeStep.number("max_wave_speed_adjustment", false, Sign::positive, "- (fraction, 0.05 = 5 %)")
                   .value_or(network.timeStep.maxWaveSpeedAdjustment);
+          if (auto reduction = timeStep.number("max_step_reduction", false, Sign::nonNegative, "- (fraction, 0.1 = 10 %)")) {
+            if (*reduction > 0.5) {
+              context.error(timeStep.node("max_step_reduction"),
+                            "simulation.time_step.max_step_reduction is " + std::to_string(*reduction) +
+                                " (expected a fraction in [0, 0.5]: below Δt_max/2 every pipe can be made exact by "
+                                "doubling its reaches, so a further search only adds cost)");
+            }
+            network.timeStep.maxStepReduction = std::min(*reduction, 0.5);
+          }
           if (timeStep.has("courant") && timeStep.has("dt")) {
             context.error(timeStep.node("dt"), "simulation.time_step gives both 'courant' and 'dt' (expected one of them)");
           }

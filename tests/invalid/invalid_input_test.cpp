@@ -120,6 +120,9 @@ const std::vector<InvalidCase> kCases = {
     {"interpolation_option_errors.yaml",
      {{12, 27, "SPH pipe 'particles' gives 'moc: {interpolation: ...}' (expected it on an MOC pipe only"},
       {14, 27, "unknown interpolation 'spaceline' in the moc options of pipe 'misspelt'; did you mean 'space_line'? (expected one of: none, space_line)"}}},
+    {"step_reduction_too_deep.yaml",
+     {{4, 49, "simulation.time_step.max_step_reduction is 0.800000 (expected a fraction in [0, 0.5]: below Δt_max/2 "
+              "every pipe can be made exact by doubling its reaches, so a further search only adds cost)"}}},
     // Set-up of the simulation: the time-step plan.
     {"pipe_too_short_for_fixed_dt.yaml",
      {{14, 5, "MOC pipe 'short' (L = 0.3 m, c = 1000 m/s, L/c = 0.0003 s) is too short for one reach at Δt = 0.001 s: "

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "surge/time_step_plan.hpp"
@@ -38,11 +39,11 @@ double oldRuleLargestAdjustment(const NetworkDefinition& network, double dt) {
   return largest;
 }
 
-// What every plan under the Courant rule must satisfy: Δt in [Δt_max/2, Δt_max], no pipe coarser
+// What every plan under the Courant rule must satisfy: Δt in [(1 − r) Δt_max, Δt_max], no pipe coarser
 // than requested, SPH and interpolated pipes at Courant ≤ Cr, never worse than the old rule.
 void expectPlanProperties(const NetworkDefinition& network, const TimeStepPlan& plan) {
   EXPECT_LE(plan.dt, plan.largestAllowedDt);
-  EXPECT_GE(plan.dt, 0.5 * plan.largestAllowedDt);
+  EXPECT_GE(plan.dt, (1.0 - network.timeStep.maxStepReduction) * plan.largestAllowedDt);
   const double courant = network.timeStep.courant.value_or(1.0);
   for (std::size_t p = 0; p < network.pipes.size(); ++p) {
     const PipeDefinition& pipe = network.pipes[p];
@@ -98,6 +99,21 @@ pipes:
   EXPECT_EQ(plan.pipes[0].reaches, 11);
   EXPECT_EQ(plan.pipes[1].reaches, 2);
   EXPECT_LT(plan.largestAdjustment, kRoundOff);
+}
+
+TEST(TimeStepPlan, TheStepReductionBoundsTheSearch) {
+  // kTwoPipes: at r = 0 the plan is Δt_max (the old rule); a deeper bracket can only do better, and
+  // every plan stays inside its own bracket.
+  NetworkDefinition network = testing::networkFromText(kTwoPipes);
+  double previous = std::numeric_limits<double>::infinity();
+  for (double reduction : {0.0, 0.1, 0.5}) {
+    network.timeStep.maxStepReduction = reduction;
+    const TimeStepPlan plan = planTimeSteps(network);
+    expectPlanProperties(network, plan);
+    if (reduction == 0.0) EXPECT_EQ(plan.dt, plan.largestAllowedDt);
+    EXPECT_LE(plan.largestAdjustment, previous + kRoundOff) << reduction;
+    previous = plan.largestAdjustment;
+  }
 }
 
 TEST(TimeStepPlan, ASinglePipeKeepsItsStepBitwise) {
