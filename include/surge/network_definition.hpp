@@ -74,18 +74,33 @@ struct ManeuverDefinition {
   SourceLocation location;
 };
 
-enum class NodeKind { reservoir, junction, dead_end, end_valve };
+enum class NodeKind { reservoir, junction, dead_end, end_valve, inline_valve };
 const char* nodeKindName(NodeKind kind);
 
 struct NodeDefinition {
   std::string name;
   NodeKind kind = NodeKind::junction;
-  double head = 0.0;         // m, reservoir head
+  double head = 0.0;         // m, reservoir head (at t = 0 when headTable is given)
+  std::vector<std::pair<double, double>> headTable;  // (t s, H m): a time-varying reservoir head; empty = fixed
   double demand = 0.0;       // m³/s, constant junction withdrawal (positive leaves the network)
-  double initialFlow = 0.0;  // m³/s, end valve discharge Q0 at opening ξ = 1
+  double emitterCoefficient = 0.0;  // m^2.5/s, k of a junction's pressure-dependent outflow k √(H − z)
+  // Valves (end and inline): either Q0 fixed by the user (initialFlow, the seed's style) or a loss
+  // coefficient K, ΔH = K Q|Q| / (2 g A²) at ξ = 1 with A from valveDiameter, so Q0 follows from the
+  // steady state. Exactly one of the two is given (the loader checks).
+  double initialFlow = 0.0;                // m³/s, valve discharge Q0 at opening ξ = 1
+  std::optional<double> lossCoefficient;   // K, -
+  std::optional<double> valveDiameter;     // m; default: the diameter of the valve's (upstream) pipe
   double elevation = 0.0;    // m, z of the node: pressure head is H − z (an end valve discharges at z)
   ManeuverDefinition maneuver;
   SourceLocation location;
+};
+
+// The two pipes of an inline valve: the upstream one is a pipe ending at the valve (`to:`), the
+// first in file order when both or neither do; positive valve flow runs upstream → downstream.
+struct InlineValvePipes {
+  int upstreamPipe = -1, downstreamPipe = -1;
+  bool upstreamEndsAtValve = true;     // the upstream pipe's end side touches the valve (else its start)
+  bool downstreamEndsAtValve = false;  // the downstream pipe's end side touches the valve
 };
 
 struct PipeDefinition {
@@ -153,6 +168,11 @@ struct NetworkDefinition {
   const FrictionDefinition& frictionOf(const PipeDefinition& pipe) const {
     return pipe.friction ? *pipe.friction : defaultFriction;
   }
+  // The pipes of the inline valve `node` (both −1 unless exactly two pipes touch it).
+  InlineValvePipes inlineValvePipes(const NodeDefinition& node) const;
+  // Resistance R (s²/m⁵) of a valve given by its loss coefficient: ΔH = R Q|Q| at ξ = 1,
+  // R = K / (2 g A²), A from the valve's diameter or else that of `pipe`.
+  double valveResistance(const NodeDefinition& node, const PipeDefinition& pipe) const;
 };
 
 }  // namespace surge

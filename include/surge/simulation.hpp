@@ -47,7 +47,17 @@ struct Recording {
   struct NodeExtremes {
     double headMax = 0, headMin = 0, timeOfHeadMax = 0, timeOfHeadMin = 0;
   };
-  std::vector<NodeExtremes> nodeExtremes;  // [node], over every step
+  std::vector<NodeExtremes> nodeExtremes;  // [node], over every step (an inline valve: its upstream side)
+  // Inline valves: nodeHead holds the upstream side; the downstream side and the valve flow are here.
+  struct InlineValve {
+    int node = 0;
+    int upstreamPipe = 0, downstreamPipe = 0;
+    bool upstreamEndsAtValve = true, downstreamEndsAtValve = false;
+    std::vector<double> headDownstream;  // m
+    std::vector<double> flow;            // m³/s, upstream → downstream
+    NodeExtremes downstreamExtremes;     // over every step
+  };
+  std::vector<InlineValve> inlineValves;
 };
 
 // What the friction of one pipe became once compiled (for summaries and tests).

@@ -10,4 +10,8 @@ namespace surge {
 // end values outside the table.
 double valveOpening(const ManeuverDefinition& maneuver, double time);
 
+// Piecewise-linear interpolation in a table of (t, value) points with increasing t, holding the
+// first and last values outside it (maneuver tables, reservoir head tables). Empty table: 0.
+double interpolateTable(const std::vector<std::pair<double, double>>& points, double time);
+
 }  // namespace surge

@@ -1,4 +1,4 @@
-// results.h5: /time, /nodes/<name>/head, /pipes/<name>/{flow_start,flow_end,head_start,head_end},
+// results.h5: /time, /nodes/<name>/head (+ head_downstream, flow of an inline valve), /pipes/<name>/{flow_start,flow_end,head_start,head_end},
 // /probes/<name>/{head,flow}, /pipes/<name>/profile/*, /pipes/<name>/envelope/*; a `units` attribute
 // on every dataset; the input YAML and the program version on the root group.
 #include <H5Cpp.h>
@@ -52,6 +52,13 @@ void writeResults(const Simulation& simulation, const std::string& path) {
     H5::Group group = nodes.createGroup(network.nodes[n].name);
     writeStringAttribute(group, "type", nodeKindName(network.nodes[n].kind));
     writeSeries(group, "head", recording.nodeHead[n], "m");
+  }
+  // An inline valve's `head` is its upstream side; the downstream side and the flow through it.
+  for (const Recording::InlineValve& valve : recording.inlineValves) {
+    H5::Group group = nodes.openGroup(network.nodes[valve.node].name);
+    writeStringAttribute(group, "head_side", "upstream (pipe '" + network.pipes[valve.upstreamPipe].name + "')");
+    writeSeries(group, "head_downstream", valve.headDownstream, "m");
+    writeSeries(group, "flow", valve.flow, "m^3/s");
   }
   H5::Group pipes = file.createGroup("/pipes");
   for (std::size_t p = 0; p < network.pipes.size(); ++p) {

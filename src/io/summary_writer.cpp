@@ -29,6 +29,13 @@ std::vector<VapourWarning> vapourWarnings(const Simulation& simulation) {
     const double pressure = recording.nodeExtremes[n].headMin - network.nodes[n].elevation;
     if (pressure < vapour) warnings.push_back({"node '" + network.nodes[n].name + "'", recording.nodeExtremes[n].timeOfHeadMin, pressure});
   }
+  for (const Recording::InlineValve& valve : recording.inlineValves) {
+    const double pressure = valve.downstreamExtremes.headMin - network.nodes[valve.node].elevation;
+    if (pressure < vapour) {
+      warnings.push_back({"node '" + network.nodes[valve.node].name + "' (downstream side)",
+                          valve.downstreamExtremes.timeOfHeadMin, pressure});
+    }
+  }
   for (const Recording::Envelope& envelope : recording.envelopes) {
     const PipeDefinition& pipe = network.pipes[envelope.pipe];
     const double zStart = network.findNode(pipe.startNode)->elevation, zEnd = network.findNode(pipe.endNode)->elevation;
@@ -91,6 +98,24 @@ std::string summaryJson(const Simulation& simulation) {
                                     {"time_of_head_min", extremes.timeOfHeadMin},
                                     {"elevation", network.nodes[n].elevation},
                                     {"pressure_head_min", extremes.headMin - network.nodes[n].elevation}};
+  }
+  for (const Recording::InlineValve& valve : recording.inlineValves) {
+    const std::size_t n = static_cast<std::size_t>(valve.node);
+    const Recording::NodeExtremes& extremes = valve.downstreamExtremes;
+    nlohmann::ordered_json& entry = nodes[network.nodes[n].name];
+    entry["upstream_pipe"] = network.pipes[valve.upstreamPipe].name;
+    entry["downstream_pipe"] = network.pipes[valve.downstreamPipe].name;
+    entry["downstream"] = {{"initial_head", steady.downstreamHead[n]},
+                           {"head_max", extremes.headMax},
+                           {"time_of_head_max", extremes.timeOfHeadMax},
+                           {"head_min", extremes.headMin},
+                           {"time_of_head_min", extremes.timeOfHeadMin},
+                           {"pressure_head_min", extremes.headMin - network.nodes[n].elevation}};
+  }
+  for (std::size_t n = 0; n < network.nodes.size(); ++n) {
+    const NodeKind kind = network.nodes[n].kind;
+    if (kind == NodeKind::end_valve || kind == NodeKind::inline_valve) nodes[network.nodes[n].name]["initial_flow"] = steady.valveFlow[n];
+    if (network.nodes[n].emitterCoefficient > 0.0) nodes[network.nodes[n].name]["initial_emitter_outflow"] = steady.valveFlow[n];
   }
   summary["nodes"] = nodes;
   nlohmann::ordered_json pipes = nlohmann::ordered_json::object();

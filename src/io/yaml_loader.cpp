@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "surge/loader.hpp"
+#include "surge/valve_maneuver.hpp"
 #include "surge/weighting.hpp"
 
 namespace surge {
@@ -272,9 +273,10 @@ std::optional<NodeKind> nodeKindFromName(const std::string& name) {
   if (name == "junction") return NodeKind::junction;
   if (name == "dead_end") return NodeKind::dead_end;
   if (name == "end_valve") return NodeKind::end_valve;
+  if (name == "inline_valve") return NodeKind::inline_valve;
   return std::nullopt;
 }
-const std::vector<std::string> kNodeKindNames = {"reservoir", "junction", "dead_end", "end_valve"};
+const std::vector<std::string> kNodeKindNames = {"reservoir", "junction", "dead_end", "end_valve", "inline_valve"};
 
 std::optional<ManeuverDefinition::Kind> maneuverKindFromName(const std::string& name) {
   using Kind = ManeuverDefinition::Kind;
@@ -286,6 +288,40 @@ std::optional<ManeuverDefinition::Kind> maneuverKindFromName(const std::string& 
   return std::nullopt;
 }
 const std::vector<std::string> kManeuverNames = {"none", "instantaneous", "linear", "power", "table"};
+
+// A list of at least two [time s, value] pairs with increasing times (maneuver openings, reservoir
+// heads). `key` and `what` (its owner) name the list in messages; values are non-negative unless the unit is "m".
+std::vector<std::pair<double, double>> readTimeTable(ReadContext& context, const YAML::Node& list, const std::string& key,
+                                                     const std::string& what, const std::string& valueName,
+                                                     const std::string& unit) {
+  std::vector<std::pair<double, double>> table;
+  const std::string pair = "[time s, " + valueName + " " + unit + "]";
+  if (!list.IsSequence() || list.size() < 2) {
+    context.error(list, "'" + key + "' of " + what + " must be a list of at least two " + pair + " pairs (got " +
+                            describeKind(list) + ")");
+    return table;
+  }
+  const Sign valueSign = unit == "m" ? Sign::any : Sign::nonNegative;
+  double previousTime = -INFINITY;
+  std::string previousTimeText;  // as written, for the message
+  for (const YAML::Node& point : list) {
+    if (!point.IsSequence() || point.size() != 2) {
+      context.error(point, "each point of " + what + " must be a pair " + pair + " (got " + describeKind(point) + ")");
+      continue;
+    }
+    const auto time = MapReader::numberFrom(context, point[0], "a point time", Sign::nonNegative, "s");
+    const auto value = MapReader::numberFrom(context, point[1], "a point " + valueName, valueSign, unit);
+    if (!time || !value) continue;
+    if (!(*time > previousTime)) {
+      context.error(point[0], "point times of " + what + " must increase (got " + point[0].Scalar() + " s after " +
+                                  previousTimeText + " s)");
+    }
+    previousTime = *time;
+    previousTimeText = point[0].Scalar();
+    table.emplace_back(*time, *value);
+  }
+  return table;
+}
 
 ManeuverDefinition readManeuver(ReadContext& context, const YAML::Node& yaml, const std::string& owner) {
   using Kind = ManeuverDefinition::Kind;
@@ -339,29 +375,7 @@ ManeuverDefinition readManeuver(ReadContext& context, const YAML::Node& yaml, co
         reader.missing("points", "a list of [time s, opening -] pairs");
         break;
       }
-      if (!points.IsSequence() || points.size() < 2) {
-        context.error(points, "'points' of " + what + " must be a list of at least two [time s, opening -] pairs");
-        break;
-      }
-      double previousTime = -INFINITY;
-      std::string previousTimeText;  // as written, for the message
-      for (const YAML::Node& point : points) {
-        if (!point.IsSequence() || point.size() != 2) {
-          context.error(point, "each point of " + what + " must be a pair [time s, opening -] (got " +
-                                   describeKind(point) + ")");
-          continue;
-        }
-        const auto time = MapReader::numberFrom(context, point[0], "a point time", Sign::nonNegative, "s");
-        const auto opening = MapReader::numberFrom(context, point[1], "a point opening", Sign::nonNegative, "-");
-        if (!time || !opening) continue;
-        if (!(*time > previousTime)) {
-          context.error(point[0], "point times of " + what + " must increase (got " + point[0].Scalar() +
-                                      " s after " + previousTimeText + " s)");
-        }
-        previousTime = *time;
-        previousTimeText = point[0].Scalar();
-        maneuver.points.emplace_back(*time, *opening);
-      }
+      maneuver.points = readTimeTable(context, points, "points", what, "opening", "-");
       break;
     }
   }
@@ -379,10 +393,14 @@ void readNode(ReadContext& context, const YAML::Node& yaml, NetworkDefinition& n
   std::optional<NodeKind> kind;
   if (yaml.IsMap() && yaml["type"] && yaml["type"].IsScalar()) kind = nodeKindFromName(yaml["type"].Scalar());
   std::vector<std::string> keys = {"name", "type", "elevation"};
+  const std::vector<std::string> valveKeys = {"initial_flow", "loss_coefficient", "diameter", "maneuver"};
   if (kind == NodeKind::reservoir) keys.push_back("head");
-  if (kind == NodeKind::junction) keys.push_back("demand");
-  if (kind == NodeKind::end_valve) keys.insert(keys.end(), {"initial_flow", "maneuver"});
-  if (!kind) keys.insert(keys.end(), {"head", "demand", "initial_flow", "maneuver"});
+  if (kind == NodeKind::junction) keys.insert(keys.end(), {"demand", "emitter_coefficient"});
+  if (kind == NodeKind::end_valve || kind == NodeKind::inline_valve) keys.insert(keys.end(), valveKeys.begin(), valveKeys.end());
+  if (!kind) {
+    keys.insert(keys.end(), {"head", "demand", "emitter_coefficient"});
+    keys.insert(keys.end(), valveKeys.begin(), valveKeys.end());
+  }
   const std::string label = hasPlainName(yaml) ? "node '" + yaml["name"].Scalar() + "'" : "a node";
   MapReader reader(context, yaml, label, keys);
   if (!reader.valid()) return;
@@ -396,11 +414,39 @@ void readNode(ReadContext& context, const YAML::Node& yaml, NetworkDefinition& n
   node.kind = *chosen;
   node.elevation = reader.number("elevation", false, Sign::any, "m").value_or(0.0);
   switch (node.kind) {
-    case NodeKind::reservoir: node.head = reader.number("head", true, Sign::any, "m").value_or(0.0); break;
-    case NodeKind::junction: node.demand = reader.number("demand", false, Sign::any, "m³/s").value_or(0.0); break;
+    case NodeKind::reservoir:
+      // `head: 50` or `head: [[0, 50], [2, 55]]`, a table of (t s, H m) points.
+      if (reader.has("head") && reader.node("head").IsSequence()) {
+        node.headTable = readTimeTable(context, reader.node("head"), "head", label, "head", "m");
+        node.head = node.headTable.empty() ? 0.0 : interpolateTable(node.headTable, 0.0);
+      } else {
+        node.head = reader.number("head", true, Sign::any, "m").value_or(0.0);
+      }
+      break;
+    case NodeKind::junction:
+      node.demand = reader.number("demand", false, Sign::any, "m³/s").value_or(0.0);
+      node.emitterCoefficient = reader.number("emitter_coefficient", false, Sign::positive, "m^2.5/s").value_or(0.0);
+      break;
     case NodeKind::dead_end: break;
     case NodeKind::end_valve:
-      node.initialFlow = reader.number("initial_flow", true, Sign::positive, "m³/s").value_or(0.0);
+    case NodeKind::inline_valve:
+      // Q0 either fixed (the seed's style) or following from a loss coefficient and the steady state.
+      if (reader.has("initial_flow") && reader.has("loss_coefficient")) {
+        context.error(reader.node("loss_coefficient"), label + " gives both 'initial_flow' and 'loss_coefficient' "
+                                                               "(expected one of them)");
+      } else if (reader.has("loss_coefficient")) {
+        node.lossCoefficient = reader.number("loss_coefficient", true, Sign::positive, "- (dimensionless)");
+      } else if (reader.has("initial_flow") || reader.blank("initial_flow")) {
+        node.initialFlow = reader.number("initial_flow", true, Sign::positive, "m³/s").value_or(0.0);
+      } else {
+        context.error(yaml, label + " has neither 'initial_flow' nor 'loss_coefficient' (expected one of them: Q0 "
+                                    "in m³/s, or K (-) so that the steady state gives Q0)");
+      }
+      node.valveDiameter = reader.number("diameter", false, Sign::positive, "m");
+      if (reader.has("diameter") && !reader.has("loss_coefficient")) {
+        context.error(reader.node("diameter"), "'diameter' of " + label + " is used only with 'loss_coefficient' "
+                                                  "(expected it together with a loss coefficient, or no diameter)");
+      }
       if (reader.has("maneuver")) {
         node.maneuver = readManeuver(context, reader.node("maneuver"), label);
       } else {

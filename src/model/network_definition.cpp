@@ -1,6 +1,8 @@
 // Names of the enumerations in NetworkDefinition, as they appear in YAML and on the command line.
 #include "surge/network_definition.hpp"
 
+#include <numbers>
+
 namespace surge {
 
 const char* solverName(SolverKind solver) {
@@ -30,6 +32,7 @@ const char* nodeKindName(NodeKind kind) {
     case NodeKind::junction: return "junction";
     case NodeKind::dead_end: return "dead_end";
     case NodeKind::end_valve: return "end_valve";
+    case NodeKind::inline_valve: return "inline_valve";
   }
   return "?";
 }
@@ -105,6 +108,30 @@ const PipeDefinition* NetworkDefinition::findPipe(const std::string& pipeName) c
     if (pipe.name == pipeName) return &pipe;
   }
   return nullptr;
+}
+
+InlineValvePipes NetworkDefinition::inlineValvePipes(const NodeDefinition& node) const {
+  std::vector<int> touching;
+  for (std::size_t p = 0; p < pipes.size(); ++p) {
+    if (pipes[p].startNode == node.name || pipes[p].endNode == node.name) touching.push_back(static_cast<int>(p));
+  }
+  InlineValvePipes sides;
+  if (touching.size() != 2) return sides;
+  const bool firstEnds = pipes[touching[0]].endNode == node.name;
+  const bool secondEnds = pipes[touching[1]].endNode == node.name;
+  // Prefer a pipe that flows into the valve as the upstream one; otherwise file order decides.
+  const bool swap = !firstEnds && secondEnds;
+  sides.upstreamPipe = touching[swap ? 1 : 0];
+  sides.downstreamPipe = touching[swap ? 0 : 1];
+  sides.upstreamEndsAtValve = swap ? secondEnds : firstEnds;
+  sides.downstreamEndsAtValve = swap ? firstEnds : secondEnds;
+  return sides;
+}
+
+double NetworkDefinition::valveResistance(const NodeDefinition& node, const PipeDefinition& pipe) const {
+  const double diameter = node.valveDiameter.value_or(pipe.diameter);
+  const double area = std::numbers::pi * diameter * diameter / 4.0;
+  return node.lossCoefficient.value_or(0.0) / (2.0 * fluid.gravity * area * area);
 }
 
 }  // namespace surge

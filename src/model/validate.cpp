@@ -140,6 +140,10 @@ void validateNetwork(const NetworkDefinition& network) {
     } else if ((node.kind == NodeKind::dead_end || node.kind == NodeKind::end_valve) && degree[i] != 1) {
       diagnostics.error(node.location, std::string(nodeKindName(node.kind)) + " '" + node.name + "' has " +
                                            std::to_string(degree[i]) + " pipes (expected exactly one; use a junction)");
+    } else if (node.kind == NodeKind::inline_valve && degree[i] != 2) {
+      diagnostics.error(node.location, "inline_valve '" + node.name + "' has " + std::to_string(degree[i]) +
+                                           " pipe(s) (expected exactly two, one on each side of the valve; use an "
+                                           "end_valve at the end of a single pipe)");
     }
   }
 

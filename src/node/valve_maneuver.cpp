@@ -1,4 +1,4 @@
-// Valve maneuver laws.
+// Valve maneuver laws and the time tables they (and reservoir heads) interpolate.
 #include <algorithm>
 #include <cmath>
 
@@ -19,19 +19,20 @@ double valveOpening(const ManeuverDefinition& maneuver, double time) {
       const double exponent = maneuver.kind == Kind::linear ? 1.0 : maneuver.exponent;
       return 1.0 - (1.0 - maneuver.finalOpening) * std::pow(fraction, exponent);
     }
-    case Kind::table: {
-      const auto& points = maneuver.points;
-      if (points.empty()) return 1.0;
-      if (time <= points.front().first) return points.front().second;
-      if (time >= points.back().first) return points.back().second;
-      const auto after = std::upper_bound(points.begin(), points.end(), time,
-                                          [](double t, const auto& point) { return t < point.first; });
-      const auto before = after - 1;
-      const double fraction = (time - before->first) / (after->first - before->first);
-      return before->second + fraction * (after->second - before->second);
-    }
+    case Kind::table: return maneuver.points.empty() ? 1.0 : interpolateTable(maneuver.points, time);
   }
   return 1.0;
+}
+
+double interpolateTable(const std::vector<std::pair<double, double>>& points, double time) {
+  if (points.empty()) return 0.0;
+  if (time <= points.front().first) return points.front().second;
+  if (time >= points.back().first) return points.back().second;
+  const auto after = std::upper_bound(points.begin(), points.end(), time,
+                                      [](double t, const auto& point) { return t < point.first; });
+  const auto before = after - 1;
+  const double fraction = (time - before->first) / (after->first - before->first);
+  return before->second + fraction * (after->second - before->second);
 }
 
 }  // namespace surge

@@ -60,9 +60,34 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
     r.envelopes.push_back(std::move(envelope));
   }
   r.nodeExtremes.assign(network.nodes.size(), {-INFINITY, INFINITY, 0.0, 0.0});
+  for (std::size_t n = 0; n < network.nodes.size(); ++n) {
+    if (network.nodes[n].kind != NodeKind::inline_valve) continue;
+    const InlineValvePipes sides = network.inlineValvePipes(network.nodes[n]);
+    Recording::InlineValve valve;
+    valve.node = static_cast<int>(n);
+    valve.upstreamPipe = sides.upstreamPipe;
+    valve.downstreamPipe = sides.downstreamPipe;
+    valve.upstreamEndsAtValve = sides.upstreamEndsAtValve;
+    valve.downstreamEndsAtValve = sides.downstreamEndsAtValve;
+    valve.headDownstream.reserve(samples);
+    valve.flow.reserve(samples);
+    valve.downstreamExtremes = {-INFINITY, INFINITY, 0.0, 0.0};
+    r.inlineValves.push_back(std::move(valve));
+  }
 }
 
 namespace {
+
+void updateExtremes(Recording::NodeExtremes& extremes, double head, double time) {
+  if (head > extremes.headMax) {
+    extremes.headMax = head;
+    extremes.timeOfHeadMax = time;
+  }
+  if (head < extremes.headMin) {
+    extremes.headMin = head;
+    extremes.timeOfHeadMin = time;
+  }
+}
 
 // Envelopes are updated at every step (a peak between samples must not be missed), so this loop runs
 // as often as the solver's: separate, non-aliasing arrays let it vectorise (util/vector_clones.hpp).
@@ -79,16 +104,10 @@ SURGE_HOT_LOOP void updateEnvelope(int points, const double* __restrict heads, d
 void Recorder::record(long step, double time, const std::vector<double>& nodeHead,
                       const std::vector<std::unique_ptr<PipeSegment>>& segments) {
   Recording& r = recording_;
-  for (std::size_t n = 0; n < nodeHead.size(); ++n) {
-    Recording::NodeExtremes& extremes = r.nodeExtremes[n];
-    if (nodeHead[n] > extremes.headMax) {
-      extremes.headMax = nodeHead[n];
-      extremes.timeOfHeadMax = time;
-    }
-    if (nodeHead[n] < extremes.headMin) {
-      extremes.headMin = nodeHead[n];
-      extremes.timeOfHeadMin = time;
-    }
+  for (std::size_t n = 0; n < nodeHead.size(); ++n) updateExtremes(r.nodeExtremes[n], nodeHead[n], time);
+  for (Recording::InlineValve& valve : r.inlineValves) {
+    const PipeSegment& downstream = *segments[valve.downstreamPipe];
+    updateExtremes(valve.downstreamExtremes, valve.downstreamEndsAtValve ? downstream.endHead() : downstream.startHead(), time);
   }
   for (Recording::Envelope& envelope : r.envelopes) {
     const std::vector<double>& heads = segments[envelope.pipe]->heads();
@@ -110,6 +129,12 @@ void Recorder::record(long step, double time, const std::vector<double>& nodeHea
     ends.flowEnd.push_back(segments[p]->endFlow());
     ends.headStart.push_back(segments[p]->startHead());
     ends.headEnd.push_back(segments[p]->endHead());
+  }
+  for (Recording::InlineValve& valve : r.inlineValves) {
+    const PipeSegment& upstream = *segments[valve.upstreamPipe];
+    const PipeSegment& downstream = *segments[valve.downstreamPipe];
+    valve.headDownstream.push_back(valve.downstreamEndsAtValve ? downstream.endHead() : downstream.startHead());
+    valve.flow.push_back(valve.upstreamEndsAtValve ? upstream.endFlow() : -upstream.startFlow());
   }
   for (Recording::Probe& probe : r.probes) {
     probe.head.push_back(segments[probe.pipe]->heads()[probe.point]);

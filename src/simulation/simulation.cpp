@@ -11,7 +11,9 @@
 #include <stdexcept>
 
 #include "node/dead_end.hpp"
+#include "node/emitter_junction.hpp"
 #include "node/end_valve.hpp"
+#include "node/inline_valve.hpp"
 #include "node/junction.hpp"
 #include "node/reservoir.hpp"
 #include "friction/pipe_friction.hpp"
@@ -43,6 +45,13 @@ struct Simulation::Impl {
   std::vector<JunctionNode> junctions;
   std::vector<DeadEndNode> deadEnds;
   std::vector<EndValveNode> valves;
+  std::vector<InlineValveNode> inlineValves;
+  std::vector<EmitterJunctionNode> emitterJunctions;
+  struct HeadTable {  // a reservoir whose head follows a (t, H) table
+    std::size_t reservoir;  // into reservoirs
+    const std::vector<std::pair<double, double>>* points;
+  };
+  std::vector<HeadTable> headTables;
   std::vector<double> nodeHead;
   std::unique_ptr<Recorder> recorder;
   std::unique_ptr<MassBalance> massBalance;
@@ -72,7 +81,8 @@ struct Simulation::Impl {
   // on the `steps` steps after it starts and from 2 steps before it ends to `steps` steps after.
   void planPresmoothing(int pipe, int steps) {
     for (const NodeDefinition& node : network.nodes) {
-      if (node.kind != NodeKind::end_valve || node.maneuver.kind == ManeuverDefinition::Kind::none) continue;
+      const bool valve = node.kind == NodeKind::end_valve || node.kind == NodeKind::inline_valve;
+      if (!valve || node.maneuver.kind == ManeuverDefinition::Kind::none) continue;
       const long start = static_cast<long>(std::ceil(node.maneuver.startTime / plan.dt));
       const long end = static_cast<long>(std::ceil(node.maneuver.endTime / plan.dt));
       presmoothing.push_back({pipe, std::max(1L, start + 1), start + steps});
@@ -113,8 +123,7 @@ struct Simulation::Impl {
           pipe, network.frictionOf(pipe), network.fluid,
           {grid.dx, plan.dt, grid.waveSpeed, network.duration, grid.reaches + 1}, flow, frictionTables);
       frictionInfo.push_back(friction.info);
-      const double startHead = steady.nodeHead[network.findNode(pipe.startNode) - network.nodes.data()];
-      const double endHead = steady.nodeHead[network.findNode(pipe.endNode) - network.nodes.data()];
+      const double startHead = steady.pipeStartHead[p], endHead = steady.pipeEndHead[p];
       if (network.solverOf(pipe) == SolverKind::moc) {
         MocSegmentParameters parameters;
         parameters.reaches = grid.reaches;
@@ -163,11 +172,16 @@ struct Simulation::Impl {
       switch (node.kind) {
         case NodeKind::reservoir:
           nodeEnds.insert(nodeEnds.end(), ends.begin(), ends.end());
+          if (!node.headTable.empty()) headTables.push_back({reservoirs.size(), &node.headTable});
           reservoirs.push_back({index, node.head, first, count});
           break;
         case NodeKind::junction:
           nodeEnds.insert(nodeEnds.end(), ends.begin(), ends.end());
-          junctions.push_back({index, node.demand, first, count});
+          if (node.emitterCoefficient > 0.0) {
+            emitterJunctions.push_back({index, node.demand, node.emitterCoefficient, node.elevation, first, count});
+          } else {
+            junctions.push_back({index, node.demand, first, count});
+          }
           break;
         case NodeKind::dead_end: deadEnds.push_back({index, ends.front()}); break;
         case NodeKind::end_valve: {
@@ -181,15 +195,45 @@ struct Simulation::Impl {
                                                  "initial_flow or the valve's elevation)");
             diagnostics.throwIfAny();
           }
-          valves.push_back({index, ends.front(), node.initialFlow, referencePressureHead, node.elevation, &node.maneuver});
+          // With a loss coefficient Q0 is the discharge the steady state found (k √h0).
+          const double initialFlow = node.lossCoefficient ? steady.valveFlow[n] : node.initialFlow;
+          valves.push_back({index, ends.front(), initialFlow, referencePressureHead, node.elevation, &node.maneuver});
           break;
         }
+        case NodeKind::inline_valve: inlineValves.push_back(buildInlineValve(n)); break;
       }
     }
   }
 
+  // k² of the valve law: 1/R for a loss coefficient, else Q0²/ΔH0 with ΔH0 from the steady state.
+  InlineValveNode buildInlineValve(std::size_t n) const {
+    const NodeDefinition& node = network.nodes[n];
+    const InlineValvePipes sides = network.inlineValvePipes(node);
+    InlineValveNode valve;
+    valve.node = static_cast<int>(n);
+    valve.upstreamEnd = endIndex(sides.upstreamPipe, sides.upstreamEndsAtValve ? PipeSide::end : PipeSide::start);
+    valve.downstreamEnd = endIndex(sides.downstreamPipe, sides.downstreamEndsAtValve ? PipeSide::end : PipeSide::start);
+    valve.maneuver = &node.maneuver;
+    if (node.lossCoefficient) {
+      valve.conductanceSquared = 1.0 / network.valveResistance(node, network.pipes[sides.upstreamPipe]);
+      return valve;
+    }
+    const double headLoss = steady.nodeHead[n] - steady.downstreamHead[n];
+    if (!(headLoss > 0.0)) {
+      DiagnosticList diagnostics;
+      diagnostics.error(node.location, "inline valve '" + node.name + "' would need a steady-state head loss H_up − H_down of " +
+                                           std::to_string(headLoss) + " m to pass its initial flow (expected a positive "
+                                           "head loss: the head upstream must exceed the head downstream, or give "
+                                           "'loss_coefficient' so the steady state finds the flow)");
+      diagnostics.throwIfAny();
+    }
+    valve.conductanceSquared = node.initialFlow * node.initialFlow / headLoss;
+    return valve;
+  }
+
   void advanceOneStep() {
     const double time = (step + 1) * plan.dt;
+    for (const HeadTable& table : headTables) reservoirs[table.reservoir].head = interpolateTable(*table.points, time);
     for (std::size_t p = 0; p < segments.size(); ++p) {
       relations[2 * p] = segments[p]->startRelation();
       relations[2 * p + 1] = segments[p]->endRelation();
@@ -197,9 +241,15 @@ struct Simulation::Impl {
     const int* ends = nodeEnds.data();
     for (const ReservoirNode& node : reservoirs) nodeHead[node.node] = solveReservoir(node, ends, relations.data(), endStates.data());
     for (const JunctionNode& node : junctions) nodeHead[node.node] = solveJunction(node, ends, relations.data(), endStates.data());
+    for (const EmitterJunctionNode& node : emitterJunctions) {
+      nodeHead[node.node] = solveEmitterJunction(node, ends, relations.data(), endStates.data());
+    }
     for (const DeadEndNode& node : deadEnds) nodeHead[node.node] = solveDeadEnd(node, relations.data(), endStates.data());
     for (const EndValveNode& node : valves) {
       nodeHead[node.node] = solveEndValve(node, valveOpening(*node.maneuver, time), relations.data(), endStates.data());
+    }
+    for (const InlineValveNode& node : inlineValves) {
+      nodeHead[node.node] = solveInlineValve(node, valveOpening(*node.maneuver, time), relations.data(), endStates.data());
     }
     for (std::size_t p = 0; p < segments.size(); ++p) segments[p]->advance(endStates[2 * p], endStates[2 * p + 1]);
     for (const PresmoothingWindow& window : presmoothing) {
@@ -234,6 +284,7 @@ struct Simulation::Impl {
       joukowsky = std::max(joukowsky, waveSpeed * std::abs(steady.pipeFlow[p]) / (area * network.fluid.gravity));
     }
     for (const NodeDefinition& node : network.nodes) {
+      for (const auto& point : node.headTable) steadyHead = std::max(steadyHead, std::abs(point.second));
       opening = std::max(opening, node.maneuver.finalOpening);
       for (const auto& point : node.maneuver.points) opening = std::max(opening, point.second);
     }

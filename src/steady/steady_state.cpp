@@ -1,11 +1,16 @@
-// Newton solve of the steady network: unknowns are every pipe flow and every head not fixed by a
-// reservoir. The full (flow, head) system is used rather than the Schur-complement form of the global
-// gradient algorithm because frictionless pipes have zero loss derivative, which the full system
-// tolerates (a tiny regularisation only matters for loops made entirely of frictionless pipes).
+// Newton solve of the steady network: unknowns are every link flow (pipes, then inline valves) and
+// every head not fixed by a reservoir. Heads live at "head points": one per node, plus one for the
+// downstream side of each inline valve (its upstream side is the node's own head), so an inline
+// valve is a zero-length link between two head points. The full (flow, head) system is used rather
+// than the Schur-complement form of the global gradient algorithm because frictionless pipes have
+// zero loss derivative, which the full system tolerates (a tiny regularisation only matters for
+// loops made entirely of frictionless pipes).
 #include <Eigen/SparseLU>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <numeric>
 
 #include "surge/friction.hpp"
 #include "surge/steady_state.hpp"
@@ -28,120 +33,350 @@ struct PipeLoss {
   }
 };
 
+// A pipe or an inline valve between two head points. Valves: ΔH = R Q|Q| (fixedFlow false) or Q = Q0.
+struct Link {
+  long from = 0, to = 0;  // head points
+  bool isPipe = true;
+  PipeLoss pipe;
+  bool fixedFlow = false;
+  double resistance = 0.0, fixedValue = 0.0;  // s²/m⁵; m³/s
+  std::size_t owner = 0;                      // pipe index, or the valve's node index
+};
+
+// What leaves the network at a head point: a fixed withdrawal plus an orifice k √(H − z) for H > z.
+struct Outflow {
+  double fixed = 0.0, orifice = 0.0, elevation = 0.0;
+  double at(double head) const { return fixed + (head > elevation ? orifice * std::sqrt(head - elevation) : 0.0); }
+  // dQ/dH; the pressure head is floored at 1 µm so Newton's slope stays finite at H = z.
+  double derivative(double head) const {
+    if (orifice == 0.0 || head <= elevation) return 0.0;
+    return 0.5 * orifice / std::sqrt(std::max(head - elevation, 1e-6));
+  }
+};
+
+struct DisjointSets {
+  std::vector<std::size_t> parent;
+  explicit DisjointSets(std::size_t size) : parent(size) { std::iota(parent.begin(), parent.end(), 0); }
+  std::size_t find(std::size_t i) { return parent[i] == i ? i : parent[i] = find(parent[i]); }
+  void unite(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
+};
+
+std::string listNames(const std::vector<std::string>& names) {
+  constexpr std::size_t kShown = 8;
+  std::string text;
+  for (std::size_t i = 0; i < std::min(names.size(), kShown); ++i) text += (i ? ", " : "") + names[i];
+  if (names.size() > kShown) text += " and " + std::to_string(names.size() - kShown) + " more";
+  return text;
+}
+
+class SteadySystem {
+ public:
+  explicit SteadySystem(const NetworkDefinition& network) : network_(network) {
+    const std::size_t nodeCount = network.nodes.size();
+    std::map<std::string, std::size_t> nodeIndex;
+    for (std::size_t i = 0; i < nodeCount; ++i) nodeIndex[network.nodes[i].name] = i;
+    pointNode_.resize(nodeCount);
+    std::iota(pointNode_.begin(), pointNode_.end(), 0);
+    downstreamPoint_.resize(nodeCount);
+    std::iota(downstreamPoint_.begin(), downstreamPoint_.end(), 0);
+    for (std::size_t i = 0; i < nodeCount; ++i) {
+      if (network.nodes[i].kind != NodeKind::inline_valve) continue;
+      downstreamPoint_[i] = static_cast<long>(pointNode_.size());
+      pointNode_.push_back(i);
+    }
+    const std::size_t pointCount = pointNode_.size();
+    outflow_.resize(pointCount);
+
+    std::vector<long> pipeStart(network.pipes.size()), pipeEnd(network.pipes.size());
+    for (std::size_t p = 0; p < network.pipes.size(); ++p) {
+      pipeStart[p] = static_cast<long>(nodeIndex.at(network.pipes[p].startNode));
+      pipeEnd[p] = static_cast<long>(nodeIndex.at(network.pipes[p].endNode));
+    }
+    for (std::size_t i = 0; i < nodeCount; ++i) {
+      const NodeDefinition& node = network.nodes[i];
+      if (node.kind != NodeKind::inline_valve) continue;
+      const InlineValvePipes sides = network.inlineValvePipes(node);
+      (sides.downstreamEndsAtValve ? pipeEnd : pipeStart)[sides.downstreamPipe] = downstreamPoint_[i];
+    }
+    for (std::size_t p = 0; p < network.pipes.size(); ++p) {
+      const PipeDefinition& pipe = network.pipes[p];
+      const double area = std::numbers::pi * pipe.diameter * pipe.diameter / 4.0;
+      Link link;
+      link.from = pipeStart[p];
+      link.to = pipeEnd[p];
+      link.pipe = {hasSteadyPart(network.frictionOf(pipe).model), pipe.diameter, pipe.roughness,
+                   network.fluid.kinematicViscosity, pipe.length / (2.0 * network.fluid.gravity * pipe.diameter * area * area)};
+      link.owner = p;
+      links_.push_back(link);
+      flowScale_ = std::max(flowScale_, 1e-3 * area);  // 1 mm/s
+    }
+    for (std::size_t i = 0; i < nodeCount; ++i) {
+      const NodeDefinition& node = network.nodes[i];
+      Outflow& out = outflow_[i];
+      out.elevation = node.elevation;
+      if (node.kind == NodeKind::junction) {
+        out.fixed = node.demand;
+        out.orifice = node.emitterCoefficient;
+      }
+      if (node.kind == NodeKind::end_valve) {
+        // An end valve with a loss coefficient is an orifice to atmosphere: Q = √(h / R), k = 1/√R.
+        if (node.lossCoefficient) out.orifice = 1.0 / std::sqrt(network.valveResistance(node, network.pipes[onlyPipe(i)]));
+        else out.fixed = node.initialFlow;
+      }
+      if (node.kind == NodeKind::inline_valve) {
+        const InlineValvePipes sides = network.inlineValvePipes(node);
+        Link link;
+        link.isPipe = false;
+        link.from = static_cast<long>(i);
+        link.to = downstreamPoint_[i];
+        link.fixedFlow = !node.lossCoefficient;
+        link.fixedValue = node.initialFlow;
+        if (node.lossCoefficient) link.resistance = network.valveResistance(node, network.pipes[sides.upstreamPipe]);
+        link.owner = i;
+        links_.push_back(link);
+        flowScale_ = std::max(flowScale_, node.initialFlow);
+      }
+      flowScale_ = std::max(flowScale_, std::abs(out.fixed));
+    }
+
+    headUnknown_.assign(pointCount, -1);
+    long unknowns = static_cast<long>(links_.size());
+    for (std::size_t k = 0; k < pointCount; ++k) {
+      if (isReservoir(k)) continue;
+      headUnknown_[k] = unknowns++;
+    }
+    unknownCount_ = unknowns;
+  }
+
+  // Every set of head points tied by pipes and loss-coefficient valves needs a reservoir: otherwise
+  // nothing fixes its heads (a fixed-flow valve ties flows, not heads) and the equations are singular.
+  void checkEveryPartHasAReservoir() const {
+    DisjointSets parts(pointNode_.size());
+    for (const Link& link : links_) {
+      if (!link.fixedFlow) parts.unite(static_cast<std::size_t>(link.from), static_cast<std::size_t>(link.to));
+    }
+    std::map<std::size_t, bool> fixed;
+    for (std::size_t k = 0; k < pointNode_.size(); ++k) fixed[parts.find(k)] = fixed[parts.find(k)] || isReservoir(k);
+    DiagnosticList diagnostics;
+    for (const auto& [root, hasReservoir] : fixed) {
+      if (hasReservoir) continue;
+      std::vector<std::string> nodes, pipes;
+      const NodeDefinition* first = nullptr;
+      for (std::size_t k = 0; k < pointNode_.size(); ++k) {
+        if (parts.find(k) != root) continue;
+        const NodeDefinition& node = network_.nodes[pointNode_[k]];
+        if (!first) first = &node;
+        nodes.push_back(pointName(k));
+      }
+      for (const Link& link : links_) {
+        if (link.isPipe && parts.find(static_cast<std::size_t>(link.from)) == root) pipes.push_back("'" + network_.pipes[link.owner].name + "'");
+      }
+      diagnostics.error(first->location,
+                        "no reservoir fixes the heads of the part of the network made of node(s) " + listNames(nodes) +
+                            (pipes.empty() ? std::string() : " and pipe(s) " + listNames(pipes)) +
+                            ", so its steady state has no unique solution (expected a reservoir in every connected "
+                            "part; an inline valve with 'initial_flow' fixes its flow, not its head loss, and so "
+                            "separates the parts on its two sides: give it a 'loss_coefficient' instead)");
+    }
+    diagnostics.throwIfAny();
+  }
+
+  SteadyState solve() {
+    const std::size_t pointCount = pointNode_.size();
+    std::vector<double> head(pointCount, 0.0), flow(links_.size(), 0.0);
+    double meanReservoirHead = 0.0;
+    int reservoirs = 0;
+    for (std::size_t k = 0; k < pointCount; ++k) {
+      if (!isReservoir(k)) continue;
+      head[k] = network_.nodes[pointNode_[k]].head;
+      meanReservoirHead += head[k];
+      ++reservoirs;
+    }
+    meanReservoirHead /= std::max(1, reservoirs);
+    for (std::size_t k = 0; k < pointCount; ++k) {
+      if (headUnknown_[k] >= 0) head[k] = meanReservoirHead;
+    }
+    // A valve's loss R Q|Q| has zero slope at Q = 0: start its flow away from zero.
+    for (std::size_t l = 0; l < links_.size(); ++l) {
+      if (!links_[l].isPipe) flow[l] = links_[l].fixedFlow ? links_[l].fixedValue : flowScale_;
+    }
+
+    // Regularisation of a zero loss derivative; far below any physical resistance (s/m²).
+    const double minimumDerivative = 1e-9;
+    const long linkCount = static_cast<long>(links_.size());
+    Eigen::VectorXd residual(unknownCount_), step(unknownCount_);
+    Eigen::SparseMatrix<double> jacobian(unknownCount_, unknownCount_);
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
+    SteadyState state;
+    constexpr int kMaxIterations = 100;
+    for (int iteration = 1; iteration <= kMaxIterations; ++iteration) {
+      std::vector<Eigen::Triplet<double>> entries;
+      residual.setZero();
+      for (long row = 0; row < linkCount; ++row) {
+        const Link& link = links_[row];
+        const double q = flow[row];
+        const long from = headUnknown_[link.from], to = headUnknown_[link.to];
+        if (link.fixedFlow) {
+          residual[row] = q - link.fixedValue;  // Q − Q0 = 0
+          entries.emplace_back(row, row, 1.0);
+        } else {
+          // Energy: H_from − H_to − h(Q) = 0.
+          const double loss = link.isPipe ? link.pipe.headLoss(q) : link.resistance * q * std::abs(q);
+          const double slope = link.isPipe ? link.pipe.derivative(q, flowScale_) : 2.0 * link.resistance * std::abs(q);
+          residual[row] = head[link.from] - head[link.to] - loss;
+          entries.emplace_back(row, row, -std::max(slope, minimumDerivative));
+          if (from >= 0) entries.emplace_back(row, from, 1.0);
+          if (to >= 0) entries.emplace_back(row, to, -1.0);
+        }
+        // Continuity rows of the free heads: inflow − outflow − withdrawal = 0.
+        if (to >= 0) {
+          residual[to] += q;
+          entries.emplace_back(to, row, 1.0);
+        }
+        if (from >= 0) {
+          residual[from] -= q;
+          entries.emplace_back(from, row, -1.0);
+        }
+      }
+      for (std::size_t k = 0; k < pointCount; ++k) {
+        const long row = headUnknown_[k];
+        if (row < 0) continue;
+        residual[row] -= outflow_[k].at(head[k]);
+        if (const double slope = outflow_[k].derivative(head[k]); slope > 0.0) entries.emplace_back(row, row, -slope);
+      }
+      state.headResidual = 0.0;
+      state.flowResidual = 0.0;
+      long worstRow = 0;
+      double worstScaled = -1.0;
+      for (long row = 0; row < unknownCount_; ++row) {
+        const bool energyRow = row < linkCount && !links_[row].fixedFlow;
+        double& worst = energyRow ? state.headResidual : state.flowResidual;
+        worst = std::max(worst, std::abs(residual[row]));
+        // Compare heads and flows on one scale: a flow error over the typical flow against 1 m.
+        const double scaled = std::abs(residual[row]) / (energyRow ? 1.0 : flowScale_);
+        if (scaled > worstScaled) worstScaled = scaled, worstRow = row;
+      }
+      state.iterations = iteration - 1;
+      if (state.headResidual < 1e-12 * std::max(1.0, std::abs(meanReservoirHead)) &&
+          state.flowResidual < 1e-14 * flowScale_ && iteration > 1) {
+        fillState(state, head, flow);
+        return state;
+      }
+      jacobian.setFromTriplets(entries.begin(), entries.end());
+      solver.compute(jacobian);
+      if (solver.info() != Eigen::Success) {
+        failAt(worstRow, "the steady-state equations are singular (" + solver.lastErrorMessage() + "); the largest residual, " +
+                             describeResidual(worstRow, residual[worstRow]) +
+                             " (expected a network whose heads reservoirs fix through pipes and valves of non-zero "
+                             "resistance)");
+      }
+      step = solver.solve(-residual);
+      for (long l = 0; l < linkCount; ++l) flow[l] += step[l];
+      for (std::size_t k = 0; k < pointCount; ++k) {
+        if (headUnknown_[k] >= 0) head[k] += step[headUnknown_[k]];
+      }
+      if (!step.allFinite()) {
+        failAt(worstRow, "the steady-state Newton iteration produced non-finite values; the largest residual before, " +
+                             describeResidual(worstRow, residual[worstRow]) + " (expected finite demands and coefficients)");
+      }
+      lastWorstRow_ = worstRow;
+      lastWorstResidual_ = residual[worstRow];
+    }
+    failAt(lastWorstRow_, "the steady state did not converge in " + std::to_string(kMaxIterations) +
+                              " Newton iterations; the largest residual, " +
+                              describeResidual(lastWorstRow_, lastWorstResidual_) +
+                              " (expected demands the reservoirs can supply; check demands, emitter and loss "
+                              "coefficients there)");
+  }
+
+ private:
+  bool isReservoir(std::size_t point) const {
+    return point < network_.nodes.size() && network_.nodes[point].kind == NodeKind::reservoir;
+  }
+  std::size_t onlyPipe(std::size_t node) const {
+    for (std::size_t p = 0; p < network_.pipes.size(); ++p) {
+      if (network_.pipes[p].startNode == network_.nodes[node].name || network_.pipes[p].endNode == network_.nodes[node].name) return p;
+    }
+    return 0;
+  }
+  std::string pointName(std::size_t point) const {
+    const std::string& name = network_.nodes[pointNode_[point]].name;
+    return "'" + name + "'" + (point < network_.nodes.size() ? "" : " (downstream side)");
+  }
+
+  // "X m in the energy equation of pipe 'p'" / "X m³/s in the continuity of node 'n'".
+  std::string describeResidual(long row, double value) const {
+    const long linkCount = static_cast<long>(links_.size());
+    if (row < linkCount) {
+      const Link& link = links_[row];
+      if (link.isPipe) return std::to_string(value) + " m in the head loss of pipe '" + network_.pipes[link.owner].name + "'";
+      return std::to_string(value) + (link.fixedFlow ? " m³/s in the flow" : " m in the head loss") +
+             " of inline valve '" + network_.nodes[link.owner].name + "'";
+    }
+    for (std::size_t k = 0; k < headUnknown_.size(); ++k) {
+      if (headUnknown_[k] != row) continue;
+      const std::string& name = network_.nodes[pointNode_[k]].name;
+      return std::to_string(value) + " m³/s in the continuity of node '" + name + "'" +
+             (k < network_.nodes.size() ? "" : " (downstream side)");
+    }
+    return std::to_string(value);
+  }
+  [[noreturn]] void failAt(long row, const std::string& message) const {
+    SourceLocation where{network_.sourceFile, 1, 1};
+    if (row < static_cast<long>(links_.size())) {
+      const Link& link = links_[row];
+      where = link.isPipe ? network_.pipes[link.owner].location : network_.nodes[link.owner].location;
+    } else {
+      for (std::size_t k = 0; k < headUnknown_.size(); ++k) {
+        if (headUnknown_[k] == row) where = network_.nodes[pointNode_[k]].location;
+      }
+    }
+    DiagnosticList diagnostics;
+    diagnostics.error(where, message);
+    diagnostics.throwIfAny();
+    throw InputError(diagnostics.all());
+  }
+
+  void fillState(SteadyState& state, const std::vector<double>& head, const std::vector<double>& flow) const {
+    const std::size_t nodeCount = network_.nodes.size(), pipeCount = network_.pipes.size();
+    state.nodeHead.assign(head.begin(), head.begin() + static_cast<long>(nodeCount));
+    state.downstreamHead.resize(nodeCount);
+    state.valveFlow.assign(nodeCount, 0.0);
+    for (std::size_t i = 0; i < nodeCount; ++i) {
+      state.downstreamHead[i] = head[static_cast<std::size_t>(downstreamPoint_[i])];
+      // End valves: their whole discharge; junctions: the emitter part of their outflow.
+      const NodeKind kind = network_.nodes[i].kind;
+      if (kind == NodeKind::end_valve) state.valveFlow[i] = outflow_[i].at(head[i]);
+      if (kind == NodeKind::junction) state.valveFlow[i] = outflow_[i].at(head[i]) - outflow_[i].fixed;
+    }
+    state.pipeFlow.assign(flow.begin(), flow.begin() + static_cast<long>(pipeCount));
+    for (std::size_t l = pipeCount; l < links_.size(); ++l) state.valveFlow[links_[l].owner] = flow[l];
+    state.pipeStartHead.resize(pipeCount);
+    state.pipeEndHead.resize(pipeCount);
+    for (std::size_t p = 0; p < pipeCount; ++p) {
+      state.pipeStartHead[p] = head[static_cast<std::size_t>(links_[p].from)];
+      state.pipeEndHead[p] = head[static_cast<std::size_t>(links_[p].to)];
+    }
+  }
+
+  const NetworkDefinition& network_;
+  std::vector<std::size_t> pointNode_;  // [head point] → node
+  std::vector<long> downstreamPoint_;   // [node] → head point of its downstream side (itself if not a valve)
+  std::vector<Outflow> outflow_;        // [head point]
+  std::vector<Link> links_;             // pipes [0, P), then inline valves
+  std::vector<long> headUnknown_;       // [head point] → unknown, −1 for reservoirs
+  long unknownCount_ = 0;
+  double flowScale_ = 0.0;  // typical flow, for finite differences and convergence
+  long lastWorstRow_ = 0;
+  double lastWorstResidual_ = 0.0;
+};
+
 }  // namespace
 
 SteadyState solveSteadyState(const NetworkDefinition& network) {
-  const std::size_t pipeCount = network.pipes.size();
-  const std::size_t nodeCount = network.nodes.size();
-  std::map<std::string, std::size_t> nodeIndex;
-  for (std::size_t i = 0; i < nodeCount; ++i) nodeIndex[network.nodes[i].name] = i;
-
-  // Unknown numbering: flows 0..P-1, then the free heads.
-  std::vector<long> headUnknown(nodeCount, -1);
-  long unknownCount = static_cast<long>(pipeCount);
-  for (std::size_t i = 0; i < nodeCount; ++i) {
-    if (network.nodes[i].kind != NodeKind::reservoir) headUnknown[i] = unknownCount++;
-  }
-
-  std::vector<PipeLoss> losses(pipeCount);
-  std::vector<std::size_t> startOf(pipeCount), endOf(pipeCount);
-  double flowScale = 0.0;  // typical flow, for finite differences and convergence
-  for (std::size_t p = 0; p < pipeCount; ++p) {
-    const PipeDefinition& pipe = network.pipes[p];
-    const double area = std::numbers::pi * pipe.diameter * pipe.diameter / 4.0;
-    losses[p] = {hasSteadyPart(network.frictionOf(pipe).model), pipe.diameter, pipe.roughness,
-                 network.fluid.kinematicViscosity, pipe.length / (2.0 * network.fluid.gravity * pipe.diameter * area * area)};
-    startOf[p] = nodeIndex.at(pipe.startNode);
-    endOf[p] = nodeIndex.at(pipe.endNode);
-    flowScale = std::max(flowScale, 1e-3 * area);  // 1 mm/s
-  }
-  std::vector<double> withdrawal(nodeCount, 0.0);  // flow leaving the network at each node
-  for (std::size_t i = 0; i < nodeCount; ++i) {
-    const NodeDefinition& node = network.nodes[i];
-    if (node.kind == NodeKind::junction) withdrawal[i] = node.demand;
-    if (node.kind == NodeKind::end_valve) withdrawal[i] = node.initialFlow;
-    flowScale = std::max(flowScale, std::abs(withdrawal[i]));
-  }
-
-  SteadyState state;
-  state.pipeFlow.assign(pipeCount, 0.0);
-  state.nodeHead.assign(nodeCount, 0.0);
-  double meanReservoirHead = 0.0;
-  int reservoirs = 0;
-  for (std::size_t i = 0; i < nodeCount; ++i) {
-    if (network.nodes[i].kind == NodeKind::reservoir) {
-      state.nodeHead[i] = network.nodes[i].head;
-      meanReservoirHead += network.nodes[i].head;
-      ++reservoirs;
-    }
-  }
-  meanReservoirHead /= std::max(1, reservoirs);
-  for (std::size_t i = 0; i < nodeCount; ++i) {
-    if (headUnknown[i] >= 0) state.nodeHead[i] = meanReservoirHead;
-  }
-
-  // Regularisation of a zero loss derivative; far below any physical resistance (s/m²).
-  const double minimumDerivative = 1e-9;
-  Eigen::VectorXd residual(unknownCount), step(unknownCount);
-  Eigen::SparseMatrix<double> jacobian(unknownCount, unknownCount);
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
-  constexpr int kMaxIterations = 100;
-  for (int iteration = 1; iteration <= kMaxIterations; ++iteration) {
-    std::vector<Eigen::Triplet<double>> entries;
-    residual.setZero();
-    for (std::size_t p = 0; p < pipeCount; ++p) {
-      const long row = static_cast<long>(p);
-      const double flow = state.pipeFlow[p];
-      // Energy: H_start − H_end − h(Q) = 0.
-      residual[row] = state.nodeHead[startOf[p]] - state.nodeHead[endOf[p]] - losses[p].headLoss(flow);
-      entries.emplace_back(row, row, -std::max(losses[p].derivative(flow, flowScale), minimumDerivative));
-      if (headUnknown[startOf[p]] >= 0) entries.emplace_back(row, headUnknown[startOf[p]], 1.0);
-      if (headUnknown[endOf[p]] >= 0) entries.emplace_back(row, headUnknown[endOf[p]], -1.0);
-      // Continuity rows of the free nodes: inflow − outflow − withdrawal = 0.
-      if (headUnknown[endOf[p]] >= 0) {
-        residual[headUnknown[endOf[p]]] += flow;
-        entries.emplace_back(headUnknown[endOf[p]], row, 1.0);
-      }
-      if (headUnknown[startOf[p]] >= 0) {
-        residual[headUnknown[startOf[p]]] -= flow;
-        entries.emplace_back(headUnknown[startOf[p]], row, -1.0);
-      }
-    }
-    for (std::size_t i = 0; i < nodeCount; ++i) {
-      if (headUnknown[i] >= 0) residual[headUnknown[i]] -= withdrawal[i];
-    }
-    state.headResidual = 0.0;
-    state.flowResidual = 0.0;
-    for (long row = 0; row < unknownCount; ++row) {
-      double& worst = row < static_cast<long>(pipeCount) ? state.headResidual : state.flowResidual;
-      worst = std::max(worst, std::abs(residual[row]));
-    }
-    state.iterations = iteration - 1;
-    if (state.headResidual < 1e-12 * std::max(1.0, std::abs(meanReservoirHead)) && state.flowResidual < 1e-14 * flowScale &&
-        iteration > 1) {
-      return state;
-    }
-    jacobian.setFromTriplets(entries.begin(), entries.end());
-    solver.compute(jacobian);
-    if (solver.info() != Eigen::Success) {
-      DiagnosticList diagnostics;
-      diagnostics.error({network.sourceFile, 1, 1},
-                        "the steady state cannot be solved: the network equations are singular (" +
-                            solver.lastErrorMessage() + "); check for parts whose heads nothing fixes");
-      diagnostics.throwIfAny();
-    }
-    step = solver.solve(-residual);
-    for (std::size_t p = 0; p < pipeCount; ++p) state.pipeFlow[p] += step[static_cast<long>(p)];
-    for (std::size_t i = 0; i < nodeCount; ++i) {
-      if (headUnknown[i] >= 0) state.nodeHead[i] += step[headUnknown[i]];
-    }
-  }
-  DiagnosticList diagnostics;
-  diagnostics.error({network.sourceFile, 1, 1},
-                    "the steady state did not converge in " + std::to_string(kMaxIterations) +
-                        " Newton iterations (head residual " + std::to_string(state.headResidual) + " m)");
-  diagnostics.throwIfAny();
-  return state;
+  SteadySystem system(network);
+  system.checkEveryPartHasAReservoir();
+  return system.solve();
 }
 
 }  // namespace surge

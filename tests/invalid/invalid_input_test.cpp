@@ -76,7 +76,7 @@ const std::vector<InvalidCase> kCases = {
      {{11, 12, "'name' in pipe 'main/upper' contains '/' (expected a name without '/', as each name becomes a group"}}},
     {"name_is_dot.yaml", {{9, 12, "'name' in node '.' is '.' (expected another name, as each name becomes a group"}}},
     {"unknown_node_type.yaml",
-     {{9, 11, "unknown type 'resevoir' in node 'tank'; did you mean 'reservoir'? (expected one of: reservoir, junction, dead_end, end_valve)"}}},
+     {{9, 11, "unknown type 'resevoir' in node 'tank'; did you mean 'reservoir'? (expected one of: reservoir, junction, dead_end, end_valve, inline_valve)"}}},
     {"unknown_friction.yaml", {{21, 15, "unknown friction 'stedy' in pipe 'main'; did you mean 'steady'? (expected one of: none, steady, quasi_steady, zielke, vardy_brown, vardy_seed, iab)"}}},
     {"friction_option_of_other_model.yaml",
      {{23, 16, "unknown weights 'kagawa10' in the friction of pipe 'main'; did you mean 'kagawa'? (expected one of: trikha, kagawa, vitkovsky, surge14)"},
