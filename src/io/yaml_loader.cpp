@@ -417,7 +417,7 @@ void readNode(ReadContext& context, const YAML::Node& yaml, NetworkDefinition& n
     case NodeKind::reservoir:
       // `head: 50` or `head: [[0, 50], [2, 55]]`, a table of (t s, H m) points.
       if (reader.has("head") && reader.node("head").IsSequence()) {
-        node.headTable = readTimeTable(context, reader.node("head"), "head", label, "head", "m");
+        node.headTable = readTimeTable(context, reader.node("head"), "head", "the head table of " + label, "head", "m");
         node.head = node.headTable.empty() ? 0.0 : interpolateTable(node.headTable, 0.0);
       } else {
         node.head = reader.number("head", true, Sign::any, "m").value_or(0.0);

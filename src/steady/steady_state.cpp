@@ -11,6 +11,7 @@
 #include <map>
 #include <numbers>
 #include <numeric>
+#include <sstream>
 
 #include "surge/friction.hpp"
 #include "surge/steady_state.hpp"
@@ -60,6 +61,13 @@ struct DisjointSets {
   std::size_t find(std::size_t i) { return parent[i] == i ? i : parent[i] = find(parent[i]); }
   void unite(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
 };
+
+std::string formatValue(double value) {
+  std::ostringstream text;
+  text.precision(3);
+  text << value;
+  return text.str();
+}
 
 std::string listNames(const std::vector<std::string>& names) {
   constexpr std::size_t kShown = 8;
@@ -257,8 +265,12 @@ class SteadySystem {
         if (scaled > worstScaled) worstScaled = scaled, worstRow = row;
       }
       state.iterations = iteration - 1;
+      // Flow round-off scales with the largest flow, which orifices (emitters, valves with a loss
+      // coefficient) only reveal during the solve.
+      double largestFlow = flowScale_;
+      for (double q : flow) largestFlow = std::max(largestFlow, std::abs(q));
       if (state.headResidual < 1e-12 * std::max(1.0, std::abs(meanReservoirHead)) &&
-          state.flowResidual < 1e-14 * flowScale_ && iteration > 1) {
+          state.flowResidual < 1e-14 * largestFlow && iteration > 1) {
         fillState(state, head, flow);
         return state;
       }
@@ -309,17 +321,17 @@ class SteadySystem {
     const long linkCount = static_cast<long>(links_.size());
     if (row < linkCount) {
       const Link& link = links_[row];
-      if (link.isPipe) return std::to_string(value) + " m in the head loss of pipe '" + network_.pipes[link.owner].name + "'";
-      return std::to_string(value) + (link.fixedFlow ? " m³/s in the flow" : " m in the head loss") +
+      if (link.isPipe) return formatValue(value) + " m in the head loss of pipe '" + network_.pipes[link.owner].name + "'";
+      return formatValue(value) + (link.fixedFlow ? " m³/s in the flow" : " m in the head loss") +
              " of inline valve '" + network_.nodes[link.owner].name + "'";
     }
     for (std::size_t k = 0; k < headUnknown_.size(); ++k) {
       if (headUnknown_[k] != row) continue;
       const std::string& name = network_.nodes[pointNode_[k]].name;
-      return std::to_string(value) + " m³/s in the continuity of node '" + name + "'" +
+      return formatValue(value) + " m³/s in the continuity of node '" + name + "'" +
              (k < network_.nodes.size() ? "" : " (downstream side)");
     }
-    return std::to_string(value);
+    return formatValue(value);
   }
   [[noreturn]] void failAt(long row, const std::string& message) const {
     SourceLocation where{network_.sourceFile, 1, 1};

@@ -135,6 +135,20 @@ const std::vector<InvalidCase> kCases = {
                    ":14:13 (expected each pipe once)"},
       {15, 21, "outputs.envelopes lists pipe 'main' again, first at " + casePath("duplicate_output_pipe.yaml") +
                    ":15:15 (expected each pipe once)"}}},
+    {"inline_valve_three_pipes.yaml",
+     {{6, 5, "inline_valve 'valve' has 3 pipe(s) (expected exactly two, one on each side of the valve"}}},
+    {"valve_flow_and_loss_coefficient.yaml",
+     {{8, 74, "node 'both' gives both 'initial_flow' and 'loss_coefficient' (expected one of them)"},
+      {9, 5, "node 'neither' has neither 'initial_flow' nor 'loss_coefficient' (expected one of them"},
+      {10, 66, "'diameter' of node 'bore' is used only with 'loss_coefficient'"}}},
+    {"part_without_reservoir.yaml",
+     {{8, 5, "no reservoir fixes the heads of the part of the network made of node(s) 'town', 'cap', 'valve' "
+             "(downstream side) and pipe(s) 'main', 'stub'"}}},
+    {"inline_valve_flow_uphill.yaml",
+     {{8, 5, "inline valve 'valve' would need a steady-state head loss H_up − H_down of -10.000000 m"}}},
+    {"head_table_times_not_increasing.yaml",
+     {{7, 39, "point times of the head table of node 'tank' must increase (got 1.0 s after 2.0 s)"},
+      {7, 51, "each point of the head table of node 'tank' must be a pair [time s, head m]"}}},
     {"multiple_graph_errors.yaml",
      {{11, 5, "duplicate node name 'mid'"},
       {12, 5, "dead_end 'cap' has 2 pipes"},
@@ -142,10 +156,11 @@ const std::vector<InvalidCase> kCases = {
       {20, 34, "pipe 'sixth' runs from node 'mid' to itself"}}},
 };
 
-// The diagnostics of loading `path`; fails the test when the file loads or throws anything else.
+// The diagnostics of loading `path` and setting it up; fails the test when the file loads or throws anything else.
 std::vector<surge::Diagnostic> diagnosticsOf(const std::string& path) {
   try {
-    surge::loadNetworkFile(path);
+    // Setting the simulation up also reports what only the steady state shows, as `surge check` does.
+    const surge::Simulation simulation(surge::loadNetworkFile(path));
   } catch (const surge::InputError& error) {
     return error.diagnostics();
   }
@@ -241,7 +256,8 @@ TEST(InvalidInputFile, MultipleErrorsAreAllReportedInInputOrder) {
   })) << listed(diagnostics);
   // what() is the same list, one "file:line:col: error:" line each.
   try {
-    surge::loadNetworkFile(path);
+    // Setting the simulation up also reports what only the steady state shows, as `surge check` does.
+    const surge::Simulation simulation(surge::loadNetworkFile(path));
   } catch (const surge::InputError& error) {
     const std::string text = error.what();
     EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 5) << text;

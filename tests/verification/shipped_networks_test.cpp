@@ -27,9 +27,12 @@ TEST_P(ShippedNetwork, RunsToTheEndWithFiniteHeadsAndBalancesMass) {
   }
 }
 
-// Largest head change over `steps` steps from the initial steady state, with no maneuver.
+// Largest head change over `steps` steps from the initial steady state, with no maneuver or head table.
 double steadyDrift(NetworkDefinition network, SolverKind solver, long steps) {
-  for (NodeDefinition& node : network.nodes) node.maneuver.kind = ManeuverDefinition::Kind::none;
+  for (NodeDefinition& node : network.nodes) {
+    node.maneuver.kind = ManeuverDefinition::Kind::none;
+    node.headTable.clear();  // a varying reservoir head is an event too; the steady state uses its t = 0 value
+  }
   RunOverrides overrides;
   overrides.solver = solver;
   applyOverrides(network, overrides);

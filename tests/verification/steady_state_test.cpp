@@ -129,5 +129,145 @@ pipes:
   EXPECT_NEAR(steady.pipeFlow[2], flowFor(drop, 300.0, 0.10), 1e-6 * total);
 }
 
+// Darcy–Weisbach head loss with Swamee's λ written out by hand (ν = 1e-6, ε = 1e-4 m, g = 9.81).
+double handLoss(double q, double length, double d) {
+  const double area = std::numbers::pi * d * d / 4.0, u = q / area;
+  return swameeByHand(std::abs(u) * d / 1.0e-6, 1.0e-4 / d) * length / d * u * std::abs(u) / (2.0 * 9.81);
+}
+
+// The root of an increasing function on [low, high] by bisection: 200 halvings reach round-off.
+template <class Function>
+double bisect(Function&& f, double low, double high) {
+  for (int i = 0; i < 200; ++i) {
+    const double middle = 0.5 * (low + high);
+    (f(middle) < 0.0 ? low : high) = middle;
+  }
+  return 0.5 * (low + high);
+}
+
+// The hand solutions below are exact up to bisection round-off; the Newton solve converges to
+// residuals of 1e-12 m, so 1e-6 relative (the issue's bound) leaves a wide margin for both.
+constexpr double kHandRelative = 1e-6;
+
+TEST(SteadyState, InlineValveInSeriesMatchesHandSolution) {
+  // upper —a— valve(K = 12, d = 0.1 m) —b— lower: H_up − H_low = h_a(Q) + K Q²/(2 g A_v²) + h_b(Q).
+  const char* yaml = R"(
+fluid: {density: 1000, kinematic_viscosity: 1.0e-6, gravity: 9.81}
+simulation: {duration: 0.01, time_step: {dt: 0.001}}
+defaults: {friction: steady}
+nodes:
+  - {name: upper, type: reservoir, head: 80.0}
+  - {name: lower, type: reservoir, head: 50.0}
+  - {name: valve, type: inline_valve, loss_coefficient: 12.0, diameter: 0.1}
+pipes:
+  - {name: a, from: upper, to: valve, length: 300.0, diameter: 0.15, wave_speed: 1000.0, roughness: 1.0e-4}
+  - {name: b, from: lower, to: valve, length: 200.0, diameter: 0.2, wave_speed: 1000.0, roughness: 1.0e-4}
+)";
+  // Pipe b points into the valve as well: the rule takes the first such pipe (a) as upstream, and b
+  // carries the flow against its own direction (negative pipe flow).
+  Simulation simulation(testing::networkFromText(yaml));
+  const SteadyState& steady = simulation.steadyState();
+  const double valveArea = std::numbers::pi * 0.1 * 0.1 / 4.0;
+  auto valveLoss = [&](double q) { return 12.0 * q * q / (2.0 * 9.81 * valveArea * valveArea); };
+  const double q = bisect([&](double flow) { return handLoss(flow, 300.0, 0.15) + valveLoss(flow) + handLoss(flow, 200.0, 0.2) - 30.0; },
+                          0.0, 1.0);
+  const int valve = simulation.nodeIndex("valve");
+  EXPECT_NEAR(steady.pipeFlow[0], q, kHandRelative * q);
+  EXPECT_NEAR(steady.pipeFlow[1], -q, kHandRelative * q);
+  EXPECT_NEAR(steady.valveFlow[valve], q, kHandRelative * q);
+  EXPECT_NEAR(steady.nodeHead[valve], 80.0 - handLoss(q, 300.0, 0.15), kHandRelative * 80.0);
+  EXPECT_NEAR(steady.downstreamHead[valve], 50.0 + handLoss(q, 200.0, 0.2), kHandRelative * 80.0);
+  EXPECT_NEAR(steady.nodeHead[valve] - steady.downstreamHead[valve], valveLoss(q), kHandRelative * 30.0);
+  // The pipes start from their own side's head: a at its end, b at its end (both touch the valve).
+  EXPECT_DOUBLE_EQ(steady.pipeEndHead[0], steady.nodeHead[valve]);
+  EXPECT_DOUBLE_EQ(steady.pipeEndHead[1], steady.downstreamHead[valve]);
+}
+
+TEST(SteadyState, InlineValveWithInitialFlowFixesTheFlow) {
+  // initial_flow Q0 fixes the flow (seed style); the head loss across the valve follows.
+  const char* yaml = R"(
+fluid: {density: 1000, kinematic_viscosity: 1.0e-6, gravity: 9.81}
+simulation: {duration: 0.01, time_step: {dt: 0.001}}
+defaults: {friction: steady}
+nodes:
+  - {name: upper, type: reservoir, head: 80.0}
+  - {name: lower, type: reservoir, head: 50.0}
+  - {name: valve, type: inline_valve, initial_flow: 0.02}
+pipes:
+  - {name: a, from: upper, to: valve, length: 300.0, diameter: 0.15, wave_speed: 1000.0, roughness: 1.0e-4}
+  - {name: b, from: valve, to: lower, length: 200.0, diameter: 0.2, wave_speed: 1000.0, roughness: 1.0e-4}
+)";
+  Simulation simulation(testing::networkFromText(yaml));
+  const SteadyState& steady = simulation.steadyState();
+  const int valve = simulation.nodeIndex("valve");
+  EXPECT_NEAR(steady.pipeFlow[0], 0.02, 1e-15);
+  EXPECT_NEAR(steady.pipeFlow[1], 0.02, 1e-15);
+  EXPECT_NEAR(steady.nodeHead[valve], 80.0 - handLoss(0.02, 300.0, 0.15), kHandRelative * 80.0);
+  EXPECT_NEAR(steady.downstreamHead[valve], 50.0 + handLoss(0.02, 200.0, 0.2), kHandRelative * 80.0);
+}
+
+TEST(SteadyState, EndValveFlowFollowsFromItsLossCoefficient) {
+  // tank —pipe— valve at z = 5 m with K = 2.5 on a 0.05 m bore: H_R − z = h(Q) + K Q²/(2 g A_v²).
+  const char* yaml = R"(
+fluid: {density: 1000, kinematic_viscosity: 1.0e-6, gravity: 9.81}
+simulation: {duration: 0.01, time_step: {dt: 0.001}}
+defaults: {friction: steady}
+nodes:
+  - {name: tank, type: reservoir, head: 40.0}
+  - {name: valve, type: end_valve, loss_coefficient: 2.5, diameter: 0.05, elevation: 5.0}
+pipes:
+  - {name: main, from: tank, to: valve, length: 500.0, diameter: 0.1, wave_speed: 1000.0, roughness: 1.0e-4}
+)";
+  Simulation simulation(testing::networkFromText(yaml));
+  const SteadyState& steady = simulation.steadyState();
+  const double valveArea = std::numbers::pi * 0.05 * 0.05 / 4.0;
+  const double q = bisect(
+      [&](double flow) { return handLoss(flow, 500.0, 0.1) + 2.5 * flow * flow / (2.0 * 9.81 * valveArea * valveArea) - 35.0; },
+      0.0, 1.0);
+  EXPECT_NEAR(steady.pipeFlow[0], q, kHandRelative * q);
+  EXPECT_NEAR(steady.valveFlow[simulation.nodeIndex("valve")], q, kHandRelative * q);
+  EXPECT_NEAR(steady.nodeHead[simulation.nodeIndex("valve")], 40.0 - handLoss(q, 500.0, 0.1), kHandRelative * 40.0);
+}
+
+TEST(SteadyState, EmitterJunctionMatchesHandSolution) {
+  // tank —main— junction (z = 3 m, demand 2 L/s, emitter k = 0.004 m^2.5/s) —stub— dead end:
+  // Q = d + k √(H_j − z), H_j = H_R − h_main(Q).
+  const char* yaml = R"(
+fluid: {density: 1000, kinematic_viscosity: 1.0e-6, gravity: 9.81}
+simulation: {duration: 0.01, time_step: {dt: 0.001}}
+defaults: {friction: steady}
+nodes:
+  - {name: tank, type: reservoir, head: 45.0}
+  - {name: district, type: junction, elevation: 3.0, demand: 0.002, emitter_coefficient: 0.004}
+  - {name: cap, type: dead_end}
+pipes:
+  - {name: main, from: tank, to: district, length: 800.0, diameter: 0.12, wave_speed: 1000.0, roughness: 1.0e-4}
+  - {name: stub, from: district, to: cap, length: 50.0, diameter: 0.1, wave_speed: 1000.0, roughness: 1.0e-4}
+)";
+  Simulation simulation(testing::networkFromText(yaml));
+  const SteadyState& steady = simulation.steadyState();
+  const double q = bisect(
+      [&](double flow) { return flow - 0.002 - 0.004 * std::sqrt(45.0 - handLoss(flow, 800.0, 0.12) - 3.0); }, 0.0, 0.05);
+  const int district = simulation.nodeIndex("district");
+  EXPECT_NEAR(steady.pipeFlow[0], q, kHandRelative * q);
+  EXPECT_NEAR(steady.pipeFlow[1], 0.0, 1e-15);
+  EXPECT_NEAR(steady.nodeHead[district], 45.0 - handLoss(q, 800.0, 0.12), kHandRelative * 45.0);
+  EXPECT_NEAR(steady.valveFlow[district], q - 0.002, kHandRelative * q);
+}
+
+TEST(SteadyState, ReservoirWithHeadTableStartsAtItsHeadAtTimeZero) {
+  const char* yaml = R"(
+simulation: {duration: 0.01, time_step: {dt: 0.001}}
+defaults: {friction: none}
+nodes:
+  - {name: tank, type: reservoir, head: [[0.0, 42.0], [1.0, 50.0]]}
+  - {name: cap, type: dead_end}
+pipes:
+  - {name: main, from: tank, to: cap, length: 100.0, diameter: 0.1, wave_speed: 1000.0}
+)";
+  Simulation simulation(testing::networkFromText(yaml));
+  EXPECT_DOUBLE_EQ(simulation.steadyState().nodeHead[simulation.nodeIndex("cap")], 42.0);
+}
+
 }  // namespace
 }  // namespace surge
