@@ -65,6 +65,104 @@ pipes:
   checkPlateau("upper", 0.25, 0.38, intoSph * outOfSph * front);
 }
 
+// Deviation of a node's head rise from `jump` over the samples in [from, to], relative to `scale`:
+// of the mean rise, and the worst sample.
+struct PlateauDeviation {
+  double mean = 0.0, worst = 0.0;
+  int samples = 0;
+};
+PlateauDeviation plateauDeviation(const Simulation& simulation, const std::string& node, double from, double to,
+                                  double jump, double scale) {
+  const Recording& recording = simulation.recording();
+  const int index = simulation.nodeIndex(node);
+  const double initial = recording.nodeHead[index][0];
+  PlateauDeviation deviation;
+  double sum = 0.0;
+  for (std::size_t n = 0; n < recording.time.size(); ++n) {
+    if (recording.time[n] < from || recording.time[n] > to) continue;
+    const double rise = recording.nodeHead[index][n] - initial;
+    sum += rise;
+    deviation.worst = std::max(deviation.worst, std::abs(rise - jump) / scale);
+    ++deviation.samples;
+  }
+  deviation.mean = deviation.samples ? std::abs(sum / deviation.samples - jump) / scale : 1.0;
+  return deviation;
+}
+
+// Width (s) over which a node's head goes from 10 % to 90 % of a front of height `jump` above
+// `base` (relative to the initial head) that arrives after `after` s: the SPH front smearing, measured.
+double frontRiseTime(const Simulation& simulation, const std::string& node, double after, double jump, double base) {
+  const Recording& recording = simulation.recording();
+  const int index = simulation.nodeIndex(node);
+  const double initial = recording.nodeHead[index][0];
+  double t10 = -1.0, t90 = -1.0;
+  for (std::size_t n = 0; n < recording.time.size(); ++n) {
+    if (recording.time[n] < after) continue;
+    const double fraction = (recording.nodeHead[index][n] - initial - base) / jump;
+    if (t10 < 0.0 && fraction >= 0.1) t10 = recording.time[n];
+    if (t90 < 0.0 && fraction >= 0.9) t90 = recording.time[n];
+  }
+  return t90 - t10;
+}
+
+TEST(SphInNetworks, TeeOfSphPipesTransmitsAndReflectsWithTheExactCoefficients) {
+  // Every pipe SPH: reservoir —main (0.2 m, 200 m)— tee; tee —branch (0.1 m, 150 m)— dead end;
+  // tee —feed (0.15 m, 100 m)— valve, shut at t = 0. The closure front ΔH = B_feed Q0 reaches the tee
+  // at 0.1 s: T = 2(1/B_feed)/Σ(1/B_i) into main and branch, T − 1 back up the feed.
+  const char* yaml = R"(
+fluid: {density: 1000, kinematic_viscosity: 1.0e-6, gravity: 9.81}
+simulation: {duration: 0.45, time_step: {courant: 1.0}}
+defaults: {friction: none, dx: 0.5, solver: sph}
+nodes:
+  - {name: reservoir, type: reservoir, head: 80.0}
+  - {name: tee, type: junction}
+  - {name: closed, type: dead_end}
+  - {name: valve, type: end_valve, initial_flow: 0.01, maneuver: {type: instantaneous, time: 0.0}}
+pipes:
+  - {name: main, from: reservoir, to: tee, length: 200.0, diameter: 0.2, wave_speed: 1000.0}
+  - {name: branch, from: tee, to: closed, length: 150.0, diameter: 0.1, wave_speed: 1000.0}
+  - {name: feed, from: tee, to: valve, length: 100.0, diameter: 0.15, wave_speed: 1000.0}
+)";
+  Simulation simulation(testing::networkFromText(yaml));
+  simulation.run();
+  const double Bmain = impedance(1000.0, 0.2, 9.81), Bbranch = impedance(1000.0, 0.1, 9.81);
+  const double Bfeed = impedance(1000.0, 0.15, 9.81);
+  const double front = Bfeed * 0.01;
+  const double transmission = 2.0 * (1.0 / Bfeed) / (1.0 / Bmain + 1.0 / Bbranch + 1.0 / Bfeed);
+  // Plateaus, each closing before the next front reaches the node:
+  //  tee     from 0.1 s:  H0 + T ΔH                    (the feed's re-reflection returns at 0.3 s)
+  //  closed  from 0.25 s: H0 + 2 T ΔH                  (the tee's change at 0.3 s arrives at 0.45 s)
+  //  valve   from 0.2 s:  H0 + ΔH + 2 (T − 1) ΔH      (the tee's change at 0.3 s arrives at 0.4 s)
+  const struct {
+    const char* node;
+    double arrival, end, jump;
+  } plateaus[] = {{"tee", 0.1, 0.3, transmission * front},
+                  {"closed", 0.25, 0.45, 2.0 * transmission * front},
+                  {"valve", 0.2, 0.4, (2.0 * transmission - 1.0) * front}};
+  for (const auto& plateau : plateaus) {
+    // The measured smearing of this front (10–90 % rise time, from the step at its arrival).
+    const double start = plateau.node == std::string("valve") ? front : 0.0;  // the valve sits at H0 + ΔH before
+    const double rise = frontRiseTime(simulation, plateau.node, plateau.arrival - 0.02, plateau.jump - start, start);
+    // Windows open 4 rise times after the nominal arrival, where a diffusive front (10–90 % width
+    // 2.56σ) is 10σ past, and close 10 ms before the next front. Errors are relative to the
+    // incident front ΔH: what remains there is the ringing of SPH's fronts, whose first overshoot
+    // (3.9 % of the jump, physics.md §5) does not shrink with dx. Measured (dx = 0.5 m): rise times
+    // 0.0135 / 0.0215 / 0.014 s; mean deviation 2.6e-4 / 1.1e-3 / 8.4e-4, worst sample 1.1e-2 /
+    // 3.0e-2 / 2.7e-2 of ΔH at tee / dead end / valve. Bounds: the mean within 2e-3 of ΔH (the
+    // plateau carries the exact jump, mass and momentum being conserved at the node; a wrong
+    // coefficient, e.g. one impedance left out, is off by > 10 %), every sample within the 5 % the
+    // overshoot allows.
+    const PlateauDeviation deviation = plateauDeviation(simulation, plateau.node, plateau.arrival + 4.0 * rise,
+                                                        plateau.end - 0.01, plateau.jump, front);
+    RecordProperty(std::string(plateau.node) + "_front_rise_s", std::to_string(rise));
+    RecordProperty(std::string(plateau.node) + "_worst_deviation_of_front", std::to_string(deviation.worst));
+    RecordProperty(std::string(plateau.node) + "_mean_deviation_of_front", std::to_string(deviation.mean));
+    EXPECT_LT(deviation.mean, 2e-3) << plateau.node;
+    EXPECT_LT(deviation.worst, 5e-2) << plateau.node;
+    ASSERT_GT(deviation.samples, 100);
+  }
+}
+
 // Valve head of the seed's rig, test 1, with every pipe on `solver` at `dx`.
 Recording rigRecording(const std::string& solver, double dx, FrictionModel friction = FrictionModel::steady) {
   NetworkDefinition network = loadNetworkFile(testing::sourcePath("networks/martins2016_test1.yaml"));
