@@ -76,7 +76,7 @@ const std::vector<InvalidCase> kCases = {
      {{11, 12, "'name' in pipe 'main/upper' contains '/' (expected a name without '/', as each name becomes a group"}}},
     {"name_is_dot.yaml", {{9, 12, "'name' in node '.' is '.' (expected another name, as each name becomes a group"}}},
     {"unknown_node_type.yaml",
-     {{9, 11, "unknown type 'resevoir' in node 'tank'; did you mean 'reservoir'? (expected one of: reservoir, junction, dead_end, end_valve)"}}},
+     {{9, 11, "unknown type 'resevoir' in node 'tank'; did you mean 'reservoir'? (expected one of: reservoir, junction, dead_end, end_valve, inline_valve)"}}},
     {"unknown_friction.yaml", {{21, 15, "unknown friction 'stedy' in pipe 'main'; did you mean 'steady'? (expected one of: none, steady, quasi_steady, zielke, vardy_brown, vardy_seed, iab)"}}},
     {"friction_option_of_other_model.yaml",
      {{23, 16, "unknown weights 'kagawa10' in the friction of pipe 'main'; did you mean 'kagawa'? (expected one of: trikha, kagawa, vitkovsky, surge14)"},
@@ -159,6 +159,20 @@ const std::vector<InvalidCase> kCases = {
                    ":14:13 (expected each pipe once)"},
       {15, 21, "outputs.envelopes lists pipe 'main' again, first at " + casePath("duplicate_output_pipe.yaml") +
                    ":15:15 (expected each pipe once)"}}},
+    {"inline_valve_three_pipes.yaml",
+     {{6, 5, "inline_valve 'valve' has 3 pipe(s) (expected exactly two, one on each side of the valve"}}},
+    {"valve_flow_and_loss_coefficient.yaml",
+     {{8, 74, "node 'both' gives both 'initial_flow' and 'loss_coefficient' (expected one of them)"},
+      {9, 5, "node 'neither' has neither 'initial_flow' nor 'loss_coefficient' (expected one of them"},
+      {10, 66, "'diameter' of node 'bore' is used only with 'loss_coefficient'"}}},
+    {"part_without_reservoir.yaml",
+     {{8, 5, "no reservoir fixes the heads of the part of the network made of node(s) 'town', 'cap', 'valve' "
+             "(downstream side) and pipe(s) 'main', 'stub'"}}},
+    {"inline_valve_flow_uphill.yaml",
+     {{8, 5, "inline valve 'valve' would need a steady-state head loss H_up − H_down of -10.000000 m"}}},
+    {"head_table_times_not_increasing.yaml",
+     {{7, 39, "point times of the head table of node 'tank' must increase (got 1.0 s after 2.0 s)"},
+      {7, 51, "each point of the head table of node 'tank' must be a pair [time s, head m]"}}},
     {"multiple_graph_errors.yaml",
      {{11, 5, "duplicate node name 'mid'"},
       {12, 5, "dead_end 'cap' has 2 pipes"},
@@ -267,7 +281,8 @@ TEST(InvalidInputFile, MultipleErrorsAreAllReportedInInputOrder) {
   })) << listed(diagnostics);
   // what() is the same list, one "file:line:col: error:" line each.
   try {
-    surge::loadNetworkFile(path);
+    // Setting the simulation up also reports what only the steady state shows, as `surge check` does.
+    const surge::Simulation simulation(surge::loadNetworkFile(path));
   } catch (const surge::InputError& error) {
     const std::string text = error.what();
     EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 5) << text;
