@@ -385,10 +385,42 @@ class SteadySystem {
 
 }  // namespace
 
+namespace {
+
+// A steady state whose pressure head H − z falls below the vapour pressure head somewhere is not a
+// steady state the water can have: the column would part there (infeasible demands or elevations).
+// Every such node is reported, at its own line.
+void checkPressureAboveVapour(const NetworkDefinition& network, const SteadyState& state) {
+  DiagnosticList diagnostics;
+  const double vapour = network.fluid.vapourPressureHead();
+  for (std::size_t i = 0; i < network.nodes.size(); ++i) {
+    const NodeDefinition& node = network.nodes[i];
+    if (node.kind == NodeKind::reservoir) continue;
+    const bool inlineValve = node.kind == NodeKind::inline_valve;
+    for (const double head : inlineValve ? std::vector<double>{state.nodeHead[i], state.downstreamHead[i]}
+                                         : std::vector<double>{state.nodeHead[i]}) {
+      const double pressureHead = head - node.elevation;
+      if (pressureHead >= vapour) continue;
+      diagnostics.error(node.location,
+                        "node '" + node.name + "' would have a steady-state pressure head H − z of " +
+                            formatValue(pressureHead) + " m (H = " + formatValue(head) + " m, z = " +
+                            formatValue(node.elevation) + " m), below the vapour pressure head of " +
+                            formatValue(vapour) + " m: the network cannot deliver its demands there (expected "
+                            "smaller demands or emitter coefficients, lower elevations or higher reservoir heads)");
+      break;
+    }
+  }
+  diagnostics.throwIfAny();
+}
+
+}  // namespace
+
 SteadyState solveSteadyState(const NetworkDefinition& network) {
   SteadySystem system(network);
   system.checkEveryPartHasAReservoir();
-  return system.solve();
+  SteadyState state = system.solve();
+  checkPressureAboveVapour(network, state);
+  return state;
 }
 
 }  // namespace surge

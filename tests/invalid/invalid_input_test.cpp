@@ -123,6 +123,10 @@ const std::vector<InvalidCase> kCases = {
     {"step_reduction_too_deep.yaml",
      {{4, 49, "simulation.time_step.max_step_reduction is 0.800000 (expected a fraction in [0, 0.5]: below Δt_max/2 "
               "every pipe can be made exact by doubling its reaches, so a further search only adds cost)"}}},
+    {"steady_pressure_below_vapour.yaml",
+     {{8, 5, "node 'hilltop' would have a steady-state pressure head H − z of -40 m (H = 9.98 m, z = 50 m), below "
+             "the vapour pressure head of -10.1 m: the network cannot deliver its demands there (expected smaller "
+             "demands or emitter coefficients, lower elevations or higher reservoir heads)"}}},
     // Set-up of the simulation: the time-step plan.
     {"pipe_too_short_for_fixed_dt.yaml",
      {{14, 5, "MOC pipe 'short' (L = 0.3 m, c = 1000 m/s, L/c = 0.0003 s) is too short for one reach at Δt = 0.001 s: "

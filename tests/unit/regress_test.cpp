@@ -138,10 +138,16 @@ TEST_F(RegressCommand, DifferentColumnsOrTimesAreErrorsNamingTheFile) {
       << compared.output;
   EXPECT_NE(compared.output.find("tea:head"), std::string::npos) << compared.output;
 
+  // The run's samples: the data rows of the recorded file (every line but the comments and the header).
+  long samples = -1;
+  for (std::size_t start = 0; start < original.size(); start = original.find('\n', start) + 1) {
+    if (original[start] != '#') ++samples;
+  }
   writeText(goldenFile(), original.substr(0, original.rfind('\n', original.size() - 2) + 1));  // last row dropped
   compared = compare();
   EXPECT_EQ(compared.exitCode, 1) << compared.output;
-  EXPECT_NE(compared.output.find(goldenFile().string() + ": error: the golden file has 500 samples, the run 501"),
+  EXPECT_NE(compared.output.find(goldenFile().string() + ": error: the golden file has " + std::to_string(samples - 1) +
+                                 " samples, the run " + std::to_string(samples)),
             std::string::npos)
       << compared.output;
 }
