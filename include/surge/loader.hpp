@@ -24,6 +24,9 @@ struct RunOverrides {
   std::optional<double> dx;
   std::optional<FrictionModel> friction;
   std::optional<double> duration;
+  // Full histories: profiles of every pipe and every series at every step (the sampling and
+  // profile intervals of the file are dropped).
+  bool recordAll = false;
 };
 void applyOverrides(NetworkDefinition& network, const RunOverrides& overrides);
 

@@ -118,6 +118,7 @@ struct OutputDefinition {
   std::optional<double> samplingInterval;  // s; every step when absent
   std::vector<ProbeDefinition> probes;
   std::vector<std::pair<std::string, SourceLocation>> profilePipes;
+  bool profileEveryPipe = false;  // `profiles: {pipes: all}` or `surge run --record-all`: every pipe, file order
   std::optional<double> profileInterval;  // s
   std::vector<std::pair<std::string, SourceLocation>> envelopePipes;
 };

@@ -1,15 +1,48 @@
 // Output files of a run: results.h5 (HDF5, readable by h5py and h5dump) and summary.json.
 #pragma once
 
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
 #include <string>
 
+#include "surge/recording_sink.hpp"
 #include "surge/simulation.hpp"
 
 namespace surge {
 
-// Writes DIR/results.h5 and DIR/summary.json. Both are written under temporary names and renamed
-// only when complete, so a failure leaves no partial file. Creates DIR when missing.
+// An output file that cannot be written (HDF5 or JSON write, directory creation).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Writes DIR/results.h5 and DIR/summary.json from an in-memory run (the library's default mode).
+// Both are written under temporary names and renamed only when complete, so a failure leaves no
+// partial file. Creates DIR when missing. Throws OutputError.
 void writeRunOutputs(const Simulation& simulation, const std::string& directory);
+
+// Streams DIR/results.h5 while `simulation` runs (what `surge run` does): the file is opened under
+// the temporary name DIR/.results.h5.partial before the first step, every recorder block is
+// appended as it fills, and commit() adds the envelopes, writes summary.json and renames both.
+// Destroyed without commit() (a NumericalFailure, any exception), it removes the temporary files,
+// and DIR itself when it created it, so no partial or corrupt output is left behind.
+// Must be created before the first step and outlive the stepping. Throws OutputError.
+class StreamedRunOutputs final : public RecordingSink {
+ public:
+  StreamedRunOutputs(Simulation& simulation, const std::string& directory);
+  ~StreamedRunOutputs() override;
+  StreamedRunOutputs(const StreamedRunOutputs&) = delete;
+  StreamedRunOutputs& operator=(const StreamedRunOutputs&) = delete;
+  void commit();
+
+  void appendSamples(const SampleBlock& block) override;
+  void appendProfile(const ProfileBlock& block) override;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // The summary as JSON text (the content of summary.json).
 std::string summaryJson(const Simulation& simulation);

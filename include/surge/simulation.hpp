@@ -7,15 +7,22 @@
 #include <vector>
 
 #include "surge/network_definition.hpp"
+#include "surge/recording_sink.hpp"
 #include "surge/steady_state.hpp"
 #include "surge/time_step_plan.hpp"
 
 namespace surge {
 
 // What a run recorded. Series are sampled every `sampleStride` steps (step 0 included); extremes and
-// envelopes are tracked at every step so that no peak between samples is missed.
+// envelopes are tracked at every step so that no peak between samples is missed. When the run
+// streams to a RecordingSink (Simulation::streamRecordingTo), the series (time, nodeHead, pipeEnds,
+// probe and profile values) go to the sink and stay empty here; the rest is always filled.
 struct Recording {
   long sampleStride = 1;
+  // Rows the recorder buffers before it hands a block to its sink: the chunk length of the streamed
+  // datasets. Fixed at construction, so the buffers do not grow with the number of steps.
+  std::size_t sampleRowsPerBlock = 1;
+  std::size_t profileRowsPerBlock = 1;
   std::vector<double> time;                   // s
   std::vector<std::vector<double>> nodeHead;  // m, [node][sample]
   struct PipeEnds {
@@ -90,7 +97,14 @@ class Simulation {
   const NetworkDefinition& network() const;
   const TimeStepPlan& plan() const;
   const SteadyState& steadyState() const;
+  // The in-memory recording; complete up to the current step (buffered rows are handed on first).
   const Recording& recording() const;
+  // Sends the series to `sink` instead of memory, in blocks of Recording::*RowsPerBlock rows, the
+  // last block when the last planned step is taken. Call before the first step; `sink` must outlive
+  // the stepping. Throws std::logic_error when steps were already taken.
+  void streamRecordingTo(RecordingSink& sink);
+  // Bytes the recorder's buffers hold: fixed at construction, whatever the number of steps.
+  std::size_t recordingBufferBytes() const;
   double time() const;
   long stepsTaken() const;
   double wallSeconds() const;  // of the last run()

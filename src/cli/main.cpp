@@ -82,11 +82,14 @@ int main(int argc, char** argv) {
          "--duration", [&](double duration) { overrides.duration = duration; }, "Simulated time in s")
       ->check(CLI::PositiveNumber)
       ->type_name("S");
+  run->add_flag("--record-all", overrides.recordAll,
+                "Record head and flow at every grid point of every pipe at every step, streamed to results.h5");
   run->add_flag("--quiet,-q", quiet, "No progress bar and no summary on the terminal");
   run->footer(
       "Writes results.h5 (HDF5: /time, /nodes/<name>/head, /pipes/<name>/{flow,head}_{start,end}, probes,\n"
       "profiles and envelopes, each dataset with a `units` attribute) and summary.json (peaks, time step,\n"
-      "per-pipe grid and wave-speed adjustment). Nothing is written when the run fails.");
+      "per-pipe grid and wave-speed adjustment). results.h5 is streamed during the run, so memory does not grow\n"
+      "with the duration. Nothing is left behind when the run fails.");
 
   std::vector<std::string> checkFiles;
   CLI::App* check = app.add_subcommand("check", "Validate network files without running them");
@@ -134,15 +137,13 @@ int main(int argc, char** argv) {
     surge::applyOverrides(network, overrides);
     surge::validateNetwork(network);
     surge::Simulation simulation(std::move(network));
+    // results.h5 is streamed while the run steps, so memory stays proportional to the network; it
+    // is removed again if the run fails (docs/cli.md, "Output files").
+    surge::StreamedRunOutputs outputs(simulation, outDirectory);
     surge::ProgressBar progress(!quiet && surge::standardErrorIsTerminal());
     simulation.run(progress.callback());
     progress.finish();
-    try {
-      surge::writeRunOutputs(simulation, outDirectory);
-    } catch (const std::exception& error) {
-      std::cerr << "surge: error: " << error.what() << "\n";
-      return kExitOutput;
-    }
+    outputs.commit();
     if (!quiet) {
       std::cout << surge::summaryText(simulation);
       std::cout << "  wrote " << (std::filesystem::path(outDirectory) / "results.h5").string() << " and "
@@ -154,6 +155,9 @@ int main(int argc, char** argv) {
   } catch (const surge::NumericalFailure& error) {
     std::cerr << "surge: error: " << error.what() << "\n";
     return kExitNumerical;
+  } catch (const surge::OutputError& error) {
+    std::cerr << "surge: error: " << error.what() << "\n";
+    return kExitOutput;
   }
   return 0;
 }

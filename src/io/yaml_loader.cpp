@@ -567,9 +567,18 @@ void readOutputs(ReadContext& context, const YAML::Node& yaml, OutputDefinition&
     MapReader profileReader(context, reader.node("profiles"), "outputs.profiles", {"pipes", "interval"});
     if (profileReader.valid()) {
       if (profileReader.has("pipes")) {
-        outputs.profilePipes = readNameList(context, profileReader.node("pipes"), "outputs.profiles.pipes");
+        // `all`: the full history of every pipe (docs/yaml-reference.md); a list names pipes.
+        const YAML::Node pipes = profileReader.node("pipes");
+        if (pipes.IsScalar() && pipes.Scalar() == "all") {
+          outputs.profileEveryPipe = true;
+        } else if (pipes.IsScalar()) {
+          context.error(pipes, "outputs.profiles.pipes is '" + pipes.Scalar() +
+                                   "' (expected a list of pipe names, or 'all' for every pipe)");
+        } else {
+          outputs.profilePipes = readNameList(context, pipes, "outputs.profiles.pipes");
+        }
       } else {
-        profileReader.missing("pipes", "a list of pipe names");
+        profileReader.missing("pipes", "a list of pipe names, or 'all'");
       }
       outputs.profileInterval = profileReader.number("interval", false, Sign::positive, "s");
     }

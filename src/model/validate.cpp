@@ -247,6 +247,12 @@ void applyOverrides(NetworkDefinition& network, const RunOverrides& overrides) {
     }
   }
   if (overrides.duration) network.duration = *overrides.duration;
+  if (overrides.recordAll) {
+    network.outputs.profileEveryPipe = true;
+    network.outputs.profilePipes.clear();
+    network.outputs.samplingInterval.reset();
+    network.outputs.profileInterval.reset();
+  }
 }
 
 }  // namespace surge

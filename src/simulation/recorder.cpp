@@ -1,8 +1,10 @@
-// Sampling of the running simulation into a Recording.
+// Sampling of the running simulation into fixed-size blocks, handed to a RecordingSink.
 #include "simulation/recorder.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
 
 #include "util/vector_clones.hpp"
 
@@ -13,18 +15,24 @@ static long strideFor(std::optional<double> interval, double dt) {
   return std::max(1L, std::lround(*interval / dt));
 }
 
+// Rows per block: enough that one block of one dataset is about kTargetDatasetBlockBytes (a few
+// large HDF5 writes per run instead of one per step), at most kMaxRowsPerBlock, and small enough
+// that all buffers of one kind together stay within kBufferBudgetBytes on a large network.
+constexpr std::size_t kMaxRowsPerBlock = 1024;
+constexpr std::size_t kTargetDatasetBlockBytes = std::size_t{1} << 20;
+constexpr std::size_t kBufferBudgetBytes = std::size_t{32} << 20;
+
+static std::size_t rowsPerBlock(std::size_t bytesPerRowOfOneDataset, std::size_t bytesPerRowOfAll) {
+  const std::size_t rows = std::min(kTargetDatasetBlockBytes / bytesPerRowOfOneDataset, kBufferBudgetBytes / bytesPerRowOfAll);
+  return std::clamp<std::size_t>(rows, 1, kMaxRowsPerBlock);
+}
+
 Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
   Recording& r = recording_;
   lastStep_ = plan.steps;
   r.sampleStride = strideFor(network.outputs.samplingInterval, plan.dt);
-  const std::size_t samples = static_cast<std::size_t>(plan.steps / r.sampleStride + 2);
-  r.time.reserve(samples);
   r.nodeHead.resize(network.nodes.size());
-  for (auto& series : r.nodeHead) series.reserve(samples);
   r.pipeEnds.resize(network.pipes.size());
-  for (auto& ends : r.pipeEnds) {
-    for (auto* series : {&ends.flowStart, &ends.flowEnd, &ends.headStart, &ends.headEnd}) series->reserve(samples);
-  }
   auto pipeIndex = [&](const std::string& name) {
     for (std::size_t p = 0; p < network.pipes.size(); ++p) {
       if (network.pipes[p].name == name) return static_cast<int>(p);
@@ -42,9 +50,14 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
     r.probes.push_back(std::move(probe));
   }
   const long profileStride = network.outputs.profileInterval ? strideFor(network.outputs.profileInterval, plan.dt) : r.sampleStride;
-  for (const auto& [name, location] : network.outputs.profilePipes) {
+  std::vector<int> profiled;
+  if (network.outputs.profileEveryPipe) {
+    for (std::size_t p = 0; p < network.pipes.size(); ++p) profiled.push_back(static_cast<int>(p));
+  }
+  for (const auto& [name, location] : network.outputs.profilePipes) profiled.push_back(pipeIndex(name));
+  for (const int pipe : profiled) {
     Recording::Profile profile;
-    profile.pipe = pipeIndex(name);
+    profile.pipe = pipe;
     profile.stride = profileStride;
     const PipeGrid& grid = plan.pipes[profile.pipe];
     for (int i = 0; i <= grid.reaches; ++i) profile.position.push_back(i * grid.dx);
@@ -60,6 +73,26 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
     r.envelopes.push_back(std::move(envelope));
   }
   r.nodeExtremes.assign(network.nodes.size(), {-INFINITY, INFINITY, 0.0, 0.0});
+
+  seriesCount_ = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), r.probes.size());
+  r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), seriesCount_ * sizeof(double));
+  samples_.assign(seriesCount_ * r.sampleRowsPerBlock, 0.0);
+  std::size_t widestProfile = 0, profilePoints = 0;
+  for (const Recording::Profile& profile : r.profiles) {
+    widestProfile = std::max(widestProfile, profile.position.size());
+    profilePoints += profile.position.size();
+  }
+  if (!r.profiles.empty()) {
+    // Per row: head and flow at every point, and the time, of every profile.
+    r.profileRowsPerBlock = rowsPerBlock(widestProfile * sizeof(double), (2 * profilePoints + r.profiles.size()) * sizeof(double));
+  }
+  for (const Recording::Profile& profile : r.profiles) {
+    ProfileBuffer buffer;
+    buffer.time.assign(r.profileRowsPerBlock, 0.0);
+    buffer.head.assign(r.profileRowsPerBlock * profile.position.size(), 0.0);
+    buffer.flow.assign(r.profileRowsPerBlock * profile.position.size(), 0.0);
+    profileBuffers_.push_back(std::move(buffer));
+  }
 }
 
 namespace {
@@ -94,26 +127,173 @@ void Recorder::record(long step, double time, const std::vector<double>& nodeHea
     const std::vector<double>& heads = segments[envelope.pipe]->heads();
     updateEnvelope(static_cast<int>(heads.size()), heads.data(), envelope.headMax.data(), envelope.headMin.data());
   }
-  for (Recording::Profile& profile : r.profiles) {
-    if (step % profile.stride != 0 && step != lastStep_) continue;
-    const PipeSegment& segment = *segments[profile.pipe];
-    profile.time.push_back(time);
-    profile.head.insert(profile.head.end(), segment.heads().begin(), segment.heads().end());
-    profile.flow.insert(profile.flow.end(), segment.flows().begin(), segment.flows().end());
+  const bool last = step == lastStep_;
+  if (!r.profiles.empty() && (step % r.profiles.front().stride == 0 || last)) {
+    for (std::size_t k = 0; k < r.profiles.size(); ++k) {
+      const PipeSegment& segment = *segments[r.profiles[k].pipe];
+      ProfileBuffer& buffer = profileBuffers_[k];
+      const std::size_t points = segment.heads().size();
+      buffer.time[profileRows_] = time;
+      std::memcpy(buffer.head.data() + profileRows_ * points, segment.heads().data(), points * sizeof(double));
+      std::memcpy(buffer.flow.data() + profileRows_ * points, segment.flows().data(), points * sizeof(double));
+    }
+    if (++profileRows_ == r.profileRowsPerBlock || last) flushProfiles();
   }
-  if (step % r.sampleStride != 0 && step != lastStep_) return;
-  r.time.push_back(time);
-  for (std::size_t n = 0; n < nodeHead.size(); ++n) r.nodeHead[n].push_back(nodeHead[n]);
-  for (std::size_t p = 0; p < segments.size(); ++p) {
-    Recording::PipeEnds& ends = r.pipeEnds[p];
-    ends.flowStart.push_back(segments[p]->startFlow());
-    ends.flowEnd.push_back(segments[p]->endFlow());
-    ends.headStart.push_back(segments[p]->startHead());
-    ends.headEnd.push_back(segments[p]->endHead());
+  if (step % r.sampleStride != 0 && !last) return;
+  const std::size_t capacity = r.sampleRowsPerBlock;
+  double* row = samples_.data() + sampleRows_;
+  row[0] = time;
+  row += capacity;
+  for (std::size_t n = 0; n < nodeHead.size(); ++n, row += capacity) *row = nodeHead[n];
+  for (std::size_t p = 0; p < segments.size(); ++p, row += 4 * capacity) {
+    row[SampleBlock::flowStart * capacity] = segments[p]->startFlow();
+    row[SampleBlock::flowEnd * capacity] = segments[p]->endFlow();
+    row[SampleBlock::headStart * capacity] = segments[p]->startHead();
+    row[SampleBlock::headEnd * capacity] = segments[p]->endHead();
+  }
+  for (const Recording::Probe& probe : r.probes) {
+    row[SampleBlock::probeHead * capacity] = segments[probe.pipe]->heads()[probe.point];
+    row[SampleBlock::probeFlow * capacity] = segments[probe.pipe]->flows()[probe.point];
+    row += 2 * capacity;
+  }
+  if (++sampleRows_ == capacity || last) flushSamples();
+}
+
+void Recorder::flushSamples() {
+  if (sampleRows_ == 0) return;
+  const Recording& r = recording_;
+  sink_->appendSamples({sampleRows_, r.sampleRowsPerBlock, r.nodeHead.size(), r.pipeEnds.size(), r.probes.size(), samples_.data()});
+  sampleRows_ = 0;
+  handedOn_ = true;
+}
+
+void Recorder::flushProfiles() {
+  if (profileRows_ == 0) return;
+  for (std::size_t k = 0; k < profileBuffers_.size(); ++k) {
+    const ProfileBuffer& buffer = profileBuffers_[k];
+    sink_->appendProfile({k, profileRows_, recording_.profiles[k].position.size(), buffer.time.data(), buffer.head.data(),
+                          buffer.flow.data()});
+  }
+  profileRows_ = 0;
+  handedOn_ = true;
+}
+
+void Recorder::flush() {
+  flushSamples();
+  flushProfiles();
+}
+
+void Recorder::streamTo(RecordingSink& sink) {
+  if (sink_ != &memory_) throw std::logic_error("Recorder::streamTo: the recording already streams to a sink");
+  if (handedOn_) takeBackFromMemory();
+  sink_ = &sink;
+}
+
+// Rows already handed to memory (recording() was read before streaming began, e.g. for the file's
+// layout) move back into the buffers ahead of the rows still there, so the new sink gets every row.
+void Recorder::takeBackFromMemory() {
+  Recording& r = recording_;
+  const std::size_t samples = r.time.size(), capacity = r.sampleRowsPerBlock;
+  std::size_t profileRows = r.profiles.empty() ? 0 : r.profiles.front().time.size();
+  if (samples + sampleRows_ > capacity || profileRows + profileRows_ > r.profileRowsPerBlock) {
+    throw std::logic_error("Recorder::streamTo: more rows were recorded than one block holds");
+  }
+  std::vector<std::vector<double>*> series{&r.time};
+  for (std::vector<double>& head : r.nodeHead) series.push_back(&head);
+  for (Recording::PipeEnds& ends : r.pipeEnds) {
+    for (std::vector<double>* values : {&ends.flowStart, &ends.flowEnd, &ends.headStart, &ends.headEnd}) series.push_back(values);
   }
   for (Recording::Probe& probe : r.probes) {
-    probe.head.push_back(segments[probe.pipe]->heads()[probe.point]);
-    probe.flow.push_back(segments[probe.pipe]->flows()[probe.point]);
+    series.push_back(&probe.head);
+    series.push_back(&probe.flow);
+  }
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    double* column = samples_.data() + s * capacity;
+    std::copy_backward(column, column + sampleRows_, column + samples + sampleRows_);
+    std::copy(series[s]->begin(), series[s]->end(), column);
+    series[s]->clear();
+  }
+  sampleRows_ += samples;
+  for (std::size_t k = 0; k < r.profiles.size(); ++k) {
+    Recording::Profile& profile = r.profiles[k];
+    ProfileBuffer& buffer = profileBuffers_[k];
+    const std::size_t points = profile.position.size();
+    std::copy_backward(buffer.time.begin(), buffer.time.begin() + profileRows_, buffer.time.begin() + profileRows + profileRows_);
+    std::copy(profile.time.begin(), profile.time.end(), buffer.time.begin());
+    for (auto [memory, buffered] : {std::pair{&profile.head, &buffer.head}, std::pair{&profile.flow, &buffer.flow}}) {
+      std::copy_backward(buffered->begin(), buffered->begin() + profileRows_ * points, buffered->begin() + (profileRows + profileRows_) * points);
+      std::copy(memory->begin(), memory->end(), buffered->begin());
+      memory->clear();
+    }
+    profile.time.clear();
+  }
+  profileRows_ += profileRows;
+  handedOn_ = false;
+}
+
+const Recording& Recorder::recording() {
+  if (sink_ == &memory_) flush();
+  return recording_;
+}
+
+std::size_t Recorder::bufferedBytes() const {
+  std::size_t doubles = samples_.capacity();
+  for (const ProfileBuffer& buffer : profileBuffers_) doubles += buffer.time.capacity() + buffer.head.capacity() + buffer.flow.capacity();
+  return doubles * sizeof(double);
+}
+
+void MemoryRecordingSink::appendSamples(const SampleBlock& block) {
+  Recording& r = recording_;
+  auto append = [&](std::vector<double>& series, const double* values) { series.insert(series.end(), values, values + block.rows); };
+  append(r.time, block.time());
+  for (std::size_t n = 0; n < block.nodes; ++n) append(r.nodeHead[n], block.nodeHead(n));
+  for (std::size_t p = 0; p < block.pipes; ++p) {
+    Recording::PipeEnds& ends = r.pipeEnds[p];
+    append(ends.flowStart, block.pipeEnd(p, SampleBlock::flowStart));
+    append(ends.flowEnd, block.pipeEnd(p, SampleBlock::flowEnd));
+    append(ends.headStart, block.pipeEnd(p, SampleBlock::headStart));
+    append(ends.headEnd, block.pipeEnd(p, SampleBlock::headEnd));
+  }
+  for (std::size_t k = 0; k < block.probes; ++k) {
+    append(r.probes[k].head, block.probe(k, SampleBlock::probeHead));
+    append(r.probes[k].flow, block.probe(k, SampleBlock::probeFlow));
+  }
+}
+
+void MemoryRecordingSink::appendProfile(const ProfileBlock& block) {
+  Recording::Profile& profile = recording_.profiles[block.profile];
+  const std::size_t values = block.rows * block.points;
+  profile.time.insert(profile.time.end(), block.time, block.time + block.rows);
+  profile.head.insert(profile.head.end(), block.head, block.head + values);
+  profile.flow.insert(profile.flow.end(), block.flow, block.flow + values);
+}
+
+void replayRecording(const Recording& recording, RecordingSink& sink) {
+  const std::size_t nodes = recording.nodeHead.size(), pipes = recording.pipeEnds.size(), probes = recording.probes.size();
+  const std::size_t capacity = recording.sampleRowsPerBlock;
+  std::vector<const std::vector<double>*> series{&recording.time};
+  for (const std::vector<double>& head : recording.nodeHead) series.push_back(&head);
+  for (const Recording::PipeEnds& ends : recording.pipeEnds) {
+    for (const std::vector<double>* values : {&ends.flowStart, &ends.flowEnd, &ends.headStart, &ends.headEnd}) series.push_back(values);
+  }
+  for (const Recording::Probe& probe : recording.probes) {
+    series.push_back(&probe.head);
+    series.push_back(&probe.flow);
+  }
+  std::vector<double> block(series.size() * capacity);
+  for (std::size_t first = 0; first < recording.time.size(); first += capacity) {
+    const std::size_t rows = std::min(capacity, recording.time.size() - first);
+    for (std::size_t s = 0; s < series.size(); ++s) std::copy_n(series[s]->data() + first, rows, block.data() + s * capacity);
+    sink.appendSamples({rows, capacity, nodes, pipes, probes, block.data()});
+  }
+  for (std::size_t k = 0; k < recording.profiles.size(); ++k) {
+    const Recording::Profile& profile = recording.profiles[k];
+    const std::size_t points = profile.position.size();
+    for (std::size_t first = 0; first < profile.time.size(); first += recording.profileRowsPerBlock) {
+      const std::size_t rows = std::min(recording.profileRowsPerBlock, profile.time.size() - first);
+      sink.appendProfile({k, rows, points, profile.time.data() + first, profile.head.data() + first * points,
+                          profile.flow.data() + first * points});
+    }
   }
 }
 

@@ -1,28 +1,67 @@
 // Records what the network file asked for: node heads and pipe-end values at the sampling interval,
-// probes, profiles and envelopes. Nothing else is stored.
+// probes, profiles and envelopes. Nothing else is stored. Series are buffered in fixed-size blocks
+// and handed to a RecordingSink (memory by default, results.h5 when streaming), so the recorder's
+// own memory is proportional to the network, not to the number of steps.
 #pragma once
 
+#include <memory>
 #include <vector>
 
-#include <memory>
-
 #include "segment/pipe_segment.hpp"
+#include "surge/recording_sink.hpp"
 #include "surge/simulation.hpp"
 
 namespace surge {
+
+// The in-memory sink: appends every block to the series of a Recording.
+class MemoryRecordingSink final : public RecordingSink {
+ public:
+  explicit MemoryRecordingSink(Recording& recording) : recording_(recording) {}
+  void appendSamples(const SampleBlock& block) override;
+  void appendProfile(const ProfileBlock& block) override;
+
+ private:
+  Recording& recording_;
+};
+
+// Hands the series of a complete in-memory Recording to `sink` in blocks of its *RowsPerBlock rows,
+// as a run streaming to that sink would have (used to write results.h5 after an in-memory run).
+void replayRecording(const Recording& recording, RecordingSink& sink);
 
 class Recorder {
  public:
   Recorder(const NetworkDefinition& network, const TimeStepPlan& plan);
   // Called after every step (and once for the initial state, step 0).
-  // The last step is always sampled, so series end at the end of the run.
+  // The last step is always sampled, so series end at the end of the run; its block is handed on then.
   void record(long step, double time, const std::vector<double>& nodeHead,
               const std::vector<std::unique_ptr<PipeSegment>>& segments);
-  const Recording& recording() const { return recording_; }
+  // Hands the buffered rows on to the sink.
+  void flush();
+  // Buffered rows go to `sink` from now on, with the rows memory received so far (at most one block;
+  // logic_error otherwise, or when already streaming).
+  void streamTo(RecordingSink& sink);
+  // In memory mode the buffered rows are handed on first, so the recording is complete.
+  const Recording& recording();
+  long sampleStride() const { return recording_.sampleStride; }
+  std::size_t bufferedBytes() const;
 
  private:
   Recording recording_;
+  MemoryRecordingSink memory_{recording_};
+  RecordingSink* sink_ = &memory_;
+  bool handedOn_ = false;  // a block already went to the sink
   long lastStep_ = 0;
+  std::size_t seriesCount_ = 0;
+  std::vector<double> samples_;  // [series][sampleRowsPerBlock], SampleBlock's layout
+  std::size_t sampleRows_ = 0;
+  struct ProfileBuffer {
+    std::vector<double> time, head, flow;  // [row], [row][point], [row][point]
+  };
+  std::vector<ProfileBuffer> profileBuffers_;  // [profile]
+  std::size_t profileRows_ = 0;  // all profiles share one stride, so one row count
+  void flushSamples();
+  void flushProfiles();
+  void takeBackFromMemory();
 };
 
 }  // namespace surge

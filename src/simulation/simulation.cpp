@@ -208,7 +208,7 @@ struct Simulation::Impl {
     ++step;
     checkFinite(time);
     recorder->record(step, time, nodeHead, segments);
-    const long stride = recorder->recording().sampleStride;
+    const long stride = recorder->sampleStride();
     massBalance->afterStep(segments, step % stride == 0 || step == plan.steps);
   }
 
@@ -335,6 +335,11 @@ const NetworkDefinition& Simulation::network() const { return impl_->network; }
 const TimeStepPlan& Simulation::plan() const { return impl_->plan; }
 const SteadyState& Simulation::steadyState() const { return impl_->steady; }
 const Recording& Simulation::recording() const { return impl_->recorder->recording(); }
+void Simulation::streamRecordingTo(RecordingSink& sink) {
+  if (impl_->step != 0) throw std::logic_error("Simulation::streamRecordingTo: call it before the first step");
+  impl_->recorder->streamTo(sink);
+}
+std::size_t Simulation::recordingBufferBytes() const { return impl_->recorder->bufferedBytes(); }
 double Simulation::time() const { return impl_->step * impl_->plan.dt; }
 long Simulation::stepsTaken() const { return impl_->step; }
 double Simulation::wallSeconds() const { return impl_->wallSeconds; }

@@ -130,6 +130,8 @@ const std::vector<InvalidCase> kCases = {
      {{15, 7, "duplicate probe name 'gauge', first defined at " + casePath("duplicate_probe_name.yaml") + ":14:7 (expected unique names)"},
       {17, 7, "duplicate probe name 'main@50.000000', first defined at " + casePath("duplicate_probe_name.yaml") +
                   ":16:7 (expected unique names; a probe without 'name' is called PIPE@X)"}}},
+    {"profile_pipes_not_a_list.yaml",
+     {{14, 12, "outputs.profiles.pipes is 'every' (expected a list of pipe names, or 'all' for every pipe)"}}},
     {"duplicate_output_pipe.yaml",
      {{14, 19, "outputs.profiles.pipes lists pipe 'main' again, first at " + casePath("duplicate_output_pipe.yaml") +
                    ":14:13 (expected each pipe once)"},

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "stability_support.hpp"
+#include "surge/results_writer.hpp"
 
 namespace surge {
 namespace {
@@ -77,7 +78,26 @@ TEST(FailureDetection, CommandLineExitsThreeAndWritesNothing) {
   EXPECT_NE(result.standardError.find("likely cause"), std::string::npos) << result.standardError;
   EXPECT_FALSE(fs::exists(out / "results.h5"));
   EXPECT_FALSE(fs::exists(out / "summary.json"));
+  // results.h5 was streamed while the run stepped: its temporary file and the output directory the
+  // run created are removed again.
+  EXPECT_FALSE(fs::exists(out)) << "the output directory created for the failed run is left behind";
+  // Into an existing directory: nothing new in it, no temporary file.
+  fs::create_directories(out);
+  EXPECT_EQ(runSurge("run --quiet '" + network.string() + "' --out '" + out.string() + "'").exitStatus, 3);
+  EXPECT_TRUE(fs::is_empty(out)) << "a failed run left files in " << out;
   fs::remove_all(directory);
+}
+
+TEST(FailureDetection, StreamedOutputsOfAFailedRunAreRemoved) {
+  const fs::path out = fs::temp_directory_path() / ("surge_failure_stream_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  Simulation simulation(testing::networkFromText(kDiverging));
+  {
+    StreamedRunOutputs outputs(simulation, out.string());
+    EXPECT_TRUE(fs::exists(out / ".results.h5.partial"));
+    EXPECT_THROW(simulation.run(), NumericalFailure);
+  }
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(FailureDetection, RealTransientsStayFarBelowTheRunawayBound) {

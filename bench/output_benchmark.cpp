@@ -1,0 +1,67 @@
+// The cost of output (issue #8, "output never dominates"): the reference run (test 1, dx = 0.02 m,
+// 1 s, MOC, steady friction) with the file's outputs kept in memory, against the same run streaming
+// results.h5 to /tmp, with the file's outputs and with every grid point of every pipe at every step
+// (full history). Timed: the stepping and the writing (file creation, blocks, envelopes, summary);
+// not timed: loading and setting up the simulation. docs/performance.md quotes the numbers:
+//   build/bench/surge_benchmarks --benchmark_filter=Output --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "surge/loader.hpp"
+#include "surge/results_writer.hpp"
+#include "surge/simulation.hpp"
+
+namespace surge {
+namespace {
+
+namespace fs = std::filesystem;
+
+enum class OutputMode { memory, streamed, fullHistoryStreamed, fullHistoryDiscarded };
+const char* kModeNames[] = {"file outputs in memory (no file)", "file outputs streamed to results.h5",
+                            "full history streamed to results.h5", "full history, blocks discarded (recorder only)"};
+
+// A sink that drops every block: the recorder's own copying without any file.
+class DiscardingSink final : public RecordingSink {
+ public:
+  void appendSamples(const SampleBlock& block) override { benchmark::DoNotOptimize(block.values); }
+  void appendProfile(const ProfileBlock& block) override { benchmark::DoNotOptimize(block.head); }
+};
+
+void referenceRunOutput(benchmark::State& state) {
+  const auto mode = static_cast<OutputMode>(state.range(0));
+  NetworkDefinition network = loadNetworkFile(std::string(SURGE_SOURCE_DIR) + "/networks/martins2016_test1.yaml");
+  RunOverrides overrides;
+  overrides.recordAll = mode == OutputMode::fullHistoryStreamed || mode == OutputMode::fullHistoryDiscarded;
+  applyOverrides(network, overrides);
+  const fs::path directory = fs::temp_directory_path() / ("surge_output_benchmark_" + std::to_string(::getpid()));
+  double bytes = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto simulation = std::make_unique<Simulation>(network);
+    DiscardingSink discard;
+    state.ResumeTiming();
+    if (mode == OutputMode::memory) {
+      simulation->run();
+    } else if (mode == OutputMode::fullHistoryDiscarded) {
+      simulation->streamRecordingTo(discard);
+      simulation->run();
+    } else {
+      StreamedRunOutputs outputs(*simulation, directory.string());
+      simulation->run();
+      outputs.commit();
+    }
+    state.PauseTiming();
+    if (fs::exists(directory / "results.h5")) bytes = static_cast<double>(fs::file_size(directory / "results.h5"));
+    simulation.reset();  // the in-memory series are freed outside the timing too
+    state.ResumeTiming();
+  }
+  fs::remove_all(directory);
+  state.counters["results_MB"] = bytes / 1e6;
+  state.SetLabel(kModeNames[state.range(0)]);
+}
+BENCHMARK(referenceRunOutput)->Name("BM_ReferenceRunOutput")->DenseRange(0, 3)->ArgName("output")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace surge

@@ -1,0 +1,51 @@
+// Where recorded series go while a run is stepping: the recorder fills fixed-size buffers and hands
+// them to a sink one block at a time (one call per block, never per node). The in-memory Recording
+// is one sink; results.h5 streamed during the run (include/surge/results_writer.hpp) is another.
+#pragma once
+
+#include <cstddef>
+
+namespace surge {
+
+// `rows` consecutive samples of every time series, column by column: series s holds its rows at
+// values + s·rowCapacity. The series are, in order: time (s); the head of every node (m); per pipe
+// flowStart, flowEnd (m³/s), headStart, headEnd (m); per probe head (m), flow (m³/s).
+struct SampleBlock {
+  std::size_t rows = 0;
+  std::size_t rowCapacity = 0;
+  std::size_t nodes = 0, pipes = 0, probes = 0;
+  const double* values = nullptr;
+
+  enum PipeEnd { flowStart = 0, flowEnd = 1, headStart = 2, headEnd = 3 };
+  enum ProbeValue { probeHead = 0, probeFlow = 1 };
+  const double* series(std::size_t s) const { return values + s * rowCapacity; }
+  const double* time() const { return series(0); }
+  const double* nodeHead(std::size_t node) const { return series(1 + node); }
+  const double* pipeEnd(std::size_t pipe, PipeEnd which) const { return series(1 + nodes + 4 * pipe + which); }
+  const double* probe(std::size_t index, ProbeValue which) const {
+    return series(1 + nodes + 4 * pipes + 2 * index + which);
+  }
+  static std::size_t seriesCount(std::size_t nodes, std::size_t pipes, std::size_t probes) {
+    return 1 + nodes + 4 * pipes + 2 * probes;
+  }
+};
+
+// `rows` consecutive profile samples of one pipe: times (s) and, row-major [row][point], the head
+// (m) and flow (m³/s) at its `points` grid points, the layout of /pipes/<pipe>/profile/{head,flow}.
+struct ProfileBlock {
+  std::size_t profile = 0;  // index into Recording::profiles
+  std::size_t rows = 0;
+  std::size_t points = 0;
+  const double* time = nullptr;
+  const double* head = nullptr;
+  const double* flow = nullptr;
+};
+
+class RecordingSink {
+ public:
+  virtual ~RecordingSink() = default;
+  virtual void appendSamples(const SampleBlock& block) = 0;
+  virtual void appendProfile(const ProfileBlock& block) = 0;
+};
+
+}  // namespace surge

@@ -1,0 +1,163 @@
+// results.h5: /time, /nodes/<name>/head, /pipes/<name>/{flow_start,flow_end,head_start,head_end},
+// /probes/<name>/{head,flow}, /pipes/<name>/profile/*, /pipes/<name>/envelope/*; a `units` attribute
+// on every dataset; the input YAML and the program version on the root group. Time series are
+// chunked along time with one chunk per recorder block, so each block is one whole-chunk write.
+#include "io/results_file.hpp"
+
+#include <H5Cpp.h>
+
+#include <vector>
+
+namespace surge {
+namespace {
+
+void writeStringAttribute(H5::H5Object& object, const std::string& name, const std::string& value) {
+  const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  attribute.write(type, value);
+}
+
+void writeNumberAttribute(H5::H5Object& object, const std::string& name, double value) {
+  H5::Attribute attribute = object.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR));
+  attribute.write(H5::PredType::NATIVE_DOUBLE, &value);
+}
+
+// A dataset known whole when it is written (grid positions, envelopes).
+void writeFixedSeries(H5::Group& group, const std::string& name, const std::vector<double>& values, const std::string& units) {
+  const hsize_t dims[1] = {values.size()};
+  H5::DataSet dataset = group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims));
+  if (!values.empty()) dataset.write(values.data(), H5::PredType::NATIVE_DOUBLE);
+  writeStringAttribute(dataset, "units", units);
+}
+
+// A time series of scalars (columns = 0) or of rows of `columns` values, growing along its first
+// dimension block by block. No chunk cache: every block is a whole chunk, written straight to the
+// file, so the library holds no data between blocks.
+class AppendableDataset {
+ public:
+  AppendableDataset(H5::Group& group, const std::string& name, const std::string& units, hsize_t chunkRows,
+                    hsize_t columns = 0)
+      : columns_(columns) {
+    const int rank = columns ? 2 : 1;
+    const hsize_t initial[2] = {0, columns}, maximum[2] = {H5S_UNLIMITED, columns}, chunk[2] = {chunkRows, columns};
+    H5::DSetCreatPropList creation;
+    creation.setChunk(rank, chunk);
+    H5::DSetAccPropList access;
+    access.setChunkCache(0, 0, 1.0);
+    dataset_ = group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(rank, initial, maximum), creation, access);
+    writeStringAttribute(dataset_, "units", units);
+  }
+
+  void append(const double* values, hsize_t rows) {
+    const int rank = columns_ ? 2 : 1;
+    const hsize_t extent[2] = {rows_ + rows, columns_}, offset[2] = {rows_, 0}, count[2] = {rows, columns_};
+    dataset_.extend(extent);
+    H5::DataSpace file = dataset_.getSpace();
+    file.selectHyperslab(H5S_SELECT_SET, count, offset);
+    const H5::DataSpace memory(rank, count);
+    dataset_.write(values, H5::PredType::NATIVE_DOUBLE, memory, file);
+    rows_ += rows;
+  }
+
+ private:
+  H5::DataSet dataset_;
+  hsize_t rows_ = 0, columns_ = 0;
+};
+
+struct ProfileDatasets {
+  AppendableDataset time, head, flow;
+};
+
+}  // namespace
+
+struct ResultsFile::Datasets {
+  H5::H5File file;
+  std::vector<AppendableDataset> series;  // in SampleBlock's series order
+  std::vector<ProfileDatasets> profiles;  // [profile]
+  std::vector<std::string> pipeNames;     // [pipe], for the envelope groups
+};
+
+ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path) : datasets_(std::make_unique<Datasets>()) {
+  const NetworkDefinition& network = simulation.network();
+  const Recording& recording = simulation.recording();
+  const hsize_t sampleRows = recording.sampleRowsPerBlock;
+  H5::Exception::dontPrint();
+  H5::H5File& file = datasets_->file;
+  file = H5::H5File(path, H5F_ACC_TRUNC);
+  std::vector<AppendableDataset>& series = datasets_->series;
+  H5::Group root = file.openGroup("/");
+  writeStringAttribute(root, "surge_version", SURGE_VERSION);
+  writeStringAttribute(root, "network_name", network.name);
+  writeStringAttribute(root, "network_file", network.sourceFile);
+  writeStringAttribute(root, "network_yaml", network.sourceText);
+  writeNumberAttribute(root, "time_step", simulation.plan().dt);
+  writeStringAttribute(root, "units_note", "SI units throughout; each dataset has a `units` attribute");
+  series.emplace_back(root, "time", "s", sampleRows);
+
+  H5::Group nodes = file.createGroup("/nodes");
+  for (const NodeDefinition& node : network.nodes) {
+    H5::Group group = nodes.createGroup(node.name);
+    writeStringAttribute(group, "type", nodeKindName(node.kind));
+    series.emplace_back(group, "head", "m", sampleRows);
+  }
+  H5::Group pipes = file.createGroup("/pipes");
+  for (const PipeDefinition& pipe : network.pipes) {
+    datasets_->pipeNames.push_back(pipe.name);
+    H5::Group group = pipes.createGroup(pipe.name);
+    writeStringAttribute(group, "start_node", pipe.startNode);
+    writeStringAttribute(group, "end_node", pipe.endNode);
+    writeStringAttribute(group, "solver", solverName(network.solverOf(pipe)));
+    writeStringAttribute(group, "friction", frictionName(network.frictionOf(pipe).model));
+    series.emplace_back(group, "flow_start", "m^3/s", sampleRows);
+    series.emplace_back(group, "flow_end", "m^3/s", sampleRows);
+    series.emplace_back(group, "head_start", "m", sampleRows);
+    series.emplace_back(group, "head_end", "m", sampleRows);
+  }
+  if (!recording.probes.empty()) {
+    H5::Group probes = file.createGroup("/probes");
+    for (const Recording::Probe& probe : recording.probes) {
+      H5::Group group = probes.createGroup(probe.name);
+      writeStringAttribute(group, "pipe", network.pipes[probe.pipe].name);
+      writeNumberAttribute(group, "x", probe.position);
+      series.emplace_back(group, "head", "m", sampleRows);
+      series.emplace_back(group, "flow", "m^3/s", sampleRows);
+    }
+  }
+  const hsize_t profileRows = recording.profileRowsPerBlock;
+  for (const Recording::Profile& profile : recording.profiles) {
+    H5::Group group = file.createGroup("/pipes/" + network.pipes[profile.pipe].name + "/profile");
+    writeFixedSeries(group, "x", profile.position, "m");
+    const hsize_t points = profile.position.size();
+    datasets_->profiles.push_back({AppendableDataset(group, "time", "s", profileRows),
+                                   AppendableDataset(group, "head", "m", profileRows, points),
+                                   AppendableDataset(group, "flow", "m^3/s", profileRows, points)});
+  }
+}
+
+ResultsFile::~ResultsFile() = default;
+
+void ResultsFile::appendSamples(const SampleBlock& block) {
+  for (std::size_t s = 0; s < datasets_->series.size(); ++s) datasets_->series[s].append(block.series(s), block.rows);
+}
+
+void ResultsFile::appendProfile(const ProfileBlock& block) {
+  ProfileDatasets& profile = datasets_->profiles[block.profile];
+  profile.time.append(block.time, block.rows);
+  profile.head.append(block.head, block.rows);
+  profile.flow.append(block.flow, block.rows);
+}
+
+void ResultsFile::finish(const Recording& recording) {
+  H5::H5File& file = datasets_->file;
+  for (const Recording::Envelope& envelope : recording.envelopes) {
+    H5::Group group = file.createGroup("/pipes/" + datasets_->pipeNames[envelope.pipe] + "/envelope");
+    writeFixedSeries(group, "x", envelope.position, "m");
+    writeFixedSeries(group, "head_max", envelope.headMax, "m");
+    writeFixedSeries(group, "head_min", envelope.headMin, "m");
+  }
+  datasets_->series.clear();
+  datasets_->profiles.clear();
+  file.close();
+}
+
+}  // namespace surge

@@ -1,0 +1,256 @@
+// results.h5 streamed during the run (issue #8, "output never dominates"): the same file as the one
+// written from the in-memory recording, the exact number of rows for durations that are not whole
+// blocks, recorder buffers that do not grow with the number of steps, and full histories.
+#include <H5Cpp.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "surge/results_writer.hpp"
+#include "test_networks.hpp"
+
+namespace surge {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratchDirectory(const std::string& name) {
+  const fs::path directory = fs::temp_directory_path() / ("surge_stream_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(directory);
+  return directory;
+}
+
+struct Dataset {
+  std::vector<hsize_t> shape;
+  std::vector<double> values;
+  std::string units;
+};
+
+std::string stringAttribute(const H5::H5Object& object, const std::string& name) {
+  const H5::Attribute attribute = object.openAttribute(name);
+  std::string value;
+  attribute.read(attribute.getStrType(), value);
+  return value;
+}
+
+// Every dataset of a file by path, with its values and `units`, and every string attribute of groups.
+struct FileContents {
+  std::map<std::string, Dataset> datasets;
+  std::map<std::string, std::string> groupAttributes;  // "path@name" → value
+};
+
+herr_t collectObject(hid_t root, const char* name, const H5O_info_t* info, void* data) {
+  std::vector<std::pair<std::string, H5O_type_t>>& objects = *static_cast<std::vector<std::pair<std::string, H5O_type_t>>*>(data);
+  (void)root;
+  objects.emplace_back(name, info->type);
+  return 0;
+}
+
+FileContents readContents(const fs::path& path) {
+  H5::H5File file(path.string(), H5F_ACC_RDONLY);
+  std::vector<std::pair<std::string, H5O_type_t>> objects;
+  H5Ovisit(file.getId(), H5_INDEX_NAME, H5_ITER_INC, collectObject, &objects);
+  FileContents contents;
+  for (const auto& [name, type] : objects) {
+    if (type == H5O_TYPE_DATASET) {
+      const H5::DataSet dataset = file.openDataSet(name);
+      Dataset read;
+      const H5::DataSpace space = dataset.getSpace();
+      read.shape.resize(space.getSimpleExtentNdims());
+      space.getSimpleExtentDims(read.shape.data());
+      read.values.resize(space.getSimpleExtentNpoints());
+      if (!read.values.empty()) dataset.read(read.values.data(), H5::PredType::NATIVE_DOUBLE);
+      read.units = stringAttribute(dataset, "units");
+      contents.datasets[name] = std::move(read);
+    } else if (type == H5O_TYPE_GROUP) {
+      const H5::Group group = file.openGroup(name);
+      for (int a = 0; a < group.getNumAttrs(); ++a) {
+        const H5::Attribute attribute = group.openAttribute(static_cast<unsigned>(a));
+        if (attribute.getTypeClass() == H5T_STRING) contents.groupAttributes[name + "@" + attribute.getName()] = stringAttribute(group, attribute.getName());
+      }
+    }
+  }
+  return contents;
+}
+
+// The reference rig with a profile of its pipe every 1e-3 s (1001 rows: not a whole number of
+// blocks) beside its probe and envelope, shortened to keep the test quick.
+NetworkDefinition referenceRigWithProfile(double duration) {
+  NetworkDefinition network = loadNetworkFile(testing::sourcePath("networks/martins2016_test1.yaml"));
+  network.outputs.profilePipes = {{"pipe", {}}};
+  network.outputs.profileInterval = 1e-3;
+  network.duration = duration;
+  return network;
+}
+
+TEST(StreamedResults, SameFileAsWrittenFromTheInMemoryRecording) {
+  const fs::path directory = scratchDirectory("same");
+  const NetworkDefinition network = referenceRigWithProfile(0.5);
+  Simulation inMemory(network);
+  inMemory.run();
+  writeRunOutputs(inMemory, (directory / "memory").string());
+  Simulation streamed(network);
+  {
+    StreamedRunOutputs outputs(streamed, (directory / "streamed").string());
+    streamed.run();
+    outputs.commit();
+  }
+  const FileContents expected = readContents(directory / "memory" / "results.h5");
+  const FileContents actual = readContents(directory / "streamed" / "results.h5");
+  // The same datasets with the same shapes, units and values, bit for bit (the same deterministic run).
+  ASSERT_EQ(expected.datasets.size(), actual.datasets.size());
+  for (const auto& [name, dataset] : expected.datasets) {
+    ASSERT_TRUE(actual.datasets.count(name)) << name;
+    const Dataset& other = actual.datasets.at(name);
+    EXPECT_EQ(dataset.shape, other.shape) << name;
+    EXPECT_EQ(dataset.units, other.units) << name;
+    EXPECT_EQ(dataset.values, other.values) << name;
+    EXPECT_FALSE(dataset.units.empty()) << name;
+  }
+  EXPECT_EQ(expected.groupAttributes, actual.groupAttributes);
+  // And the values are those of the in-memory Recording, so neither file depends on how it was written.
+  const Recording& recording = inMemory.recording();
+  EXPECT_EQ(actual.datasets.at("time").values, recording.time);
+  EXPECT_EQ(actual.datasets.at("nodes/valve/head").values, recording.nodeHead[inMemory.nodeIndex("valve")]);
+  EXPECT_EQ(actual.datasets.at("pipes/pipe/flow_end").values, recording.pipeEnds[0].flowEnd);
+  EXPECT_EQ(actual.datasets.at("pipes/pipe/head_start").values, recording.pipeEnds[0].headStart);
+  EXPECT_EQ(actual.datasets.at("probes/midpoint/head").values, recording.probes[0].head);
+  EXPECT_EQ(actual.datasets.at("pipes/pipe/profile/time").values, recording.profiles[0].time);
+  EXPECT_EQ(actual.datasets.at("pipes/pipe/profile/head").values, recording.profiles[0].head);
+  EXPECT_EQ(actual.datasets.at("pipes/pipe/profile/flow").values, recording.profiles[0].flow);
+  EXPECT_EQ(actual.datasets.at("pipes/pipe/envelope/head_max").values, recording.envelopes[0].headMax);
+  const std::vector<hsize_t> profileShape{recording.profiles[0].time.size(), recording.profiles[0].position.size()};
+  EXPECT_EQ(actual.datasets.at("pipes/pipe/profile/head").shape, profileShape);
+  // While streaming, the series stay out of memory; what is O(network) stays.
+  EXPECT_TRUE(streamed.recording().time.empty());
+  EXPECT_TRUE(streamed.recording().profiles[0].head.empty());
+  EXPECT_EQ(streamed.recording().envelopes[0].headMax, recording.envelopes[0].headMax);
+  EXPECT_FALSE(fs::exists(directory / "streamed" / ".results.h5.partial"));
+  fs::remove_all(directory);
+}
+
+// Counts what reaches a sink, to check block sizes and row counts without a file.
+class CountingSink final : public RecordingSink {
+ public:
+  std::size_t sampleRows = 0, largestSampleBlock = 0, blocks = 0;
+  std::vector<double> lastTimes;
+  std::map<std::size_t, std::size_t> profileRows;
+  void appendSamples(const SampleBlock& block) override {
+    sampleRows += block.rows;
+    largestSampleBlock = std::max(largestSampleBlock, block.rows);
+    ++blocks;
+    lastTimes.assign(block.time(), block.time() + block.rows);
+  }
+  void appendProfile(const ProfileBlock& block) override { profileRows[block.profile] += block.rows; }
+};
+
+// Samples at steps 0, k, 2k, ... and at the last step when it is not a multiple of k (docs/cli.md).
+std::size_t expectedSamples(long steps, long stride) { return steps / stride + 1 + (steps % stride != 0 ? 1 : 0); }
+
+TEST(StreamedResults, ExactNumberOfRowsWhenTheRunIsNotWholeBlocks) {
+  const fs::path directory = scratchDirectory("rows");
+  // 0.1 s: 6250 steps, k = 6 → 1042 samples + the last step = 1043 rows, 1.02 blocks of 1024;
+  // profiles of every pipe at every step (full history): 6251 rows, 36.3 blocks of 172.
+  NetworkDefinition network = referenceRigWithProfile(0.1);
+  RunOverrides overrides;
+  overrides.recordAll = true;
+  applyOverrides(network, overrides);
+  // Keep the series sampled (k = 6) so both strides are exercised; a profile interval below Δt
+  // rounds to a stride of 1 step (max(1, round(interval/Δt))).
+  network.outputs.samplingInterval = 1e-4;
+  network.outputs.profileInterval = 1e-9;
+  Simulation simulation(network);
+  const long steps = simulation.plan().steps, stride = simulation.recording().sampleStride;
+  const std::size_t samples = expectedSamples(steps, stride);
+  const Recording& layout = simulation.recording();
+  ASSERT_NE(samples % layout.sampleRowsPerBlock, 0u) << "the case must end in a partial block";
+  ASSERT_NE((steps + 1) % layout.profileRowsPerBlock, 0u);
+  {
+    StreamedRunOutputs outputs(simulation, directory.string());
+    simulation.run();
+    outputs.commit();
+  }
+  const FileContents contents = readContents(directory / "results.h5");
+  const Dataset& time = contents.datasets.at("time");
+  ASSERT_EQ(time.values.size(), samples);
+  EXPECT_DOUBLE_EQ(time.values.back(), steps * simulation.plan().dt);
+  EXPECT_EQ(contents.datasets.at("nodes/valve/head").values.size(), samples);
+  EXPECT_EQ(contents.datasets.at("probes/midpoint/flow").values.size(), samples);
+  const Dataset& profile = contents.datasets.at("pipes/pipe/profile/head");
+  const std::vector<hsize_t> shape{static_cast<hsize_t>(steps + 1), static_cast<hsize_t>(simulation.plan().pipes[0].reaches + 1)};
+  EXPECT_EQ(profile.shape, shape);
+  EXPECT_EQ(contents.datasets.at("pipes/pipe/profile/time").values.size(), static_cast<std::size_t>(steps + 1));
+  // The last profile row is the final state.
+  const std::vector<double>& heads = simulation.pipeHeads(0);
+  EXPECT_TRUE(std::equal(heads.begin(), heads.end(), profile.values.end() - static_cast<long>(heads.size())));
+  fs::remove_all(directory);
+}
+
+TEST(StreamedResults, RecorderBuffersDoNotGrowWithTheNumberOfSteps) {
+  // Two runs of the same network with full histories, one four times longer: the same buffer
+  // bytes before and after, the same blocks' size, and every row handed on.
+  std::size_t bytes[2] = {0, 0};
+  const double durations[2] = {0.1, 0.4};
+  for (int run = 0; run < 2; ++run) {
+    NetworkDefinition network = referenceRigWithProfile(durations[run]);
+    RunOverrides overrides;
+    overrides.recordAll = true;
+    applyOverrides(network, overrides);
+    Simulation simulation(network);
+    CountingSink sink;
+    simulation.streamRecordingTo(sink);
+    const std::size_t before = simulation.recordingBufferBytes();
+    simulation.run();
+    EXPECT_EQ(simulation.recordingBufferBytes(), before);
+    const long steps = simulation.plan().steps;
+    EXPECT_EQ(sink.sampleRows, static_cast<std::size_t>(steps + 1));
+    EXPECT_EQ(sink.profileRows[0], static_cast<std::size_t>(steps + 1));
+    EXPECT_LE(sink.largestSampleBlock, simulation.recording().sampleRowsPerBlock);
+    EXPECT_DOUBLE_EQ(sink.lastTimes.back(), simulation.time());
+    EXPECT_TRUE(simulation.recording().time.empty());
+    bytes[run] = before;
+  }
+  EXPECT_EQ(bytes[0], bytes[1]);
+  // Bounded by the block length: 1024 rows of 9 series and one profile block (head, flow, time)
+  // of ~1 MiB per dataset; the run of 0.4 s alone would need 25001 × 762 × 16 B ≈ 305 MB.
+  EXPECT_LT(bytes[1], std::size_t{4} << 20);
+}
+
+TEST(StreamedResults, StreamingMustStartBeforeTheFirstStep) {
+  Simulation simulation(referenceRigWithProfile(0.01));
+  simulation.step();
+  CountingSink sink;
+  EXPECT_THROW(simulation.streamRecordingTo(sink), std::logic_error);
+}
+
+TEST(StreamedResults, EveryPipeProfiledWithPipesAll) {
+  const NetworkDefinition network = testing::networkFromText(R"(
+simulation: {duration: 0.01}
+defaults: {dx: 1.0}
+nodes:
+  - {name: r, type: reservoir, head: 50}
+  - {name: j, type: junction}
+  - {name: v, type: end_valve, initial_flow: 0.001}
+pipes:
+  - {name: a, from: r, to: j, length: 10, diameter: 0.1, wave_speed: 1000}
+  - {name: b, from: j, to: v, length: 20, diameter: 0.1, wave_speed: 1000}
+outputs:
+  profiles: {pipes: all}
+)");
+  EXPECT_TRUE(network.outputs.profileEveryPipe);
+  Simulation simulation(network);
+  simulation.run();
+  const Recording& recording = simulation.recording();
+  ASSERT_EQ(recording.profiles.size(), 2u);
+  for (std::size_t p = 0; p < 2; ++p) {
+    EXPECT_EQ(recording.profiles[p].pipe, static_cast<int>(p));
+    EXPECT_EQ(recording.profiles[p].time.size(), static_cast<std::size_t>(simulation.plan().steps + 1));
+    EXPECT_EQ(recording.profiles[p].head.size(), recording.profiles[p].time.size() * recording.profiles[p].position.size());
+  }
+}
+
+}  // namespace
+}  // namespace surge
