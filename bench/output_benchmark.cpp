@@ -4,9 +4,11 @@
 // (full history). Timed: the stepping and the writing (file creation, blocks, envelopes, summary);
 // not timed: loading and setting up the simulation. docs/performance.md quotes the numbers:
 //   build/bench/surge_benchmarks --benchmark_filter=Output --benchmark_counters_tabular=true
+// (SURGE_BENCH_OUTPUT_DIR=/dev/shm to write to tmpfs instead of /tmp).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "surge/loader.hpp"
@@ -35,7 +37,10 @@ void referenceRunOutput(benchmark::State& state) {
   RunOverrides overrides;
   overrides.recordAll = mode == OutputMode::fullHistoryStreamed || mode == OutputMode::fullHistoryDiscarded;
   applyOverrides(network, overrides);
-  const fs::path directory = fs::temp_directory_path() / ("surge_output_benchmark_" + std::to_string(::getpid()));
+  // SURGE_BENCH_OUTPUT_DIR=/dev/shm measures without the disk (tmpfs): only the copies remain.
+  const char* parent = std::getenv("SURGE_BENCH_OUTPUT_DIR");
+  const fs::path directory = (parent ? fs::path(parent) : fs::temp_directory_path()) /
+                             ("surge_output_benchmark_" + std::to_string(::getpid()));
   double bytes = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
