@@ -24,8 +24,8 @@ struct RunOverrides {
   std::optional<double> dx;
   std::optional<FrictionModel> friction;
   std::optional<double> duration;
-  // Full histories: profiles of every pipe and every series at every step (the sampling and
-  // profile intervals of the file are dropped).
+  // Full histories: head and flow at every grid point of every pipe at every step (profiles of
+  // every pipe, interval one step); the series keep the file's sampling interval.
   bool recordAll = false;
 };
 void applyOverrides(NetworkDefinition& network, const RunOverrides& overrides);

@@ -119,7 +119,7 @@ struct OutputDefinition {
   std::vector<ProbeDefinition> probes;
   std::vector<std::pair<std::string, SourceLocation>> profilePipes;
   bool profileEveryPipe = false;  // `profiles: {pipes: all}` or `surge run --record-all`: every pipe, file order
-  std::optional<double> profileInterval;  // s
+  std::optional<double> profileInterval;  // s; 0 (only from `--record-all`, never a file): every step
   std::vector<std::pair<std::string, SourceLocation>> envelopePipes;
 };
 

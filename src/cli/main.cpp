@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->type_name("S");
   run->add_flag("--record-all", overrides.recordAll,
-                "Record head and flow at every grid point of every pipe at every step, streamed to results.h5");
+                "Record head and flow at every grid point of every pipe at every step (profiles of every pipe), streamed to results.h5");
   run->add_flag("--quiet,-q", quiet, "No progress bar and no summary on the terminal");
   run->footer(
       "Writes results.h5 (HDF5: /time, /nodes/<name>/head, /pipes/<name>/{flow,head}_{start,end}, probes,\n"

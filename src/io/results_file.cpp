@@ -42,6 +42,9 @@ class AppendableDataset {
     const hsize_t initial[2] = {0, columns}, maximum[2] = {H5S_UNLIMITED, columns}, chunk[2] = {chunkRows, columns};
     H5::DSetCreatPropList creation;
     creation.setChunk(rank, chunk);
+    // Every row is written, so a new chunk need not be filled first (that memset cost ~5 % of a
+    // full-history run).
+    creation.setFillTime(H5D_FILL_TIME_NEVER);
     H5::DSetAccPropList access;
     access.setChunkCache(0, 0, 1.0);
     dataset_ = group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(rank, initial, maximum), creation, access);

@@ -248,10 +248,11 @@ void applyOverrides(NetworkDefinition& network, const RunOverrides& overrides) {
   }
   if (overrides.duration) network.duration = *overrides.duration;
   if (overrides.recordAll) {
+    // Every grid point of every pipe at every step; the series keep the file's sampling interval
+    // (the node heads are the pipes' end points, and the mass balance stays evaluated at samples).
     network.outputs.profileEveryPipe = true;
     network.outputs.profilePipes.clear();
-    network.outputs.samplingInterval.reset();
-    network.outputs.profileInterval.reset();
+    network.outputs.profileInterval = 0.0;
   }
 }
 

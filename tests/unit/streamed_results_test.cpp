@@ -158,10 +158,6 @@ TEST(StreamedResults, ExactNumberOfRowsWhenTheRunIsNotWholeBlocks) {
   RunOverrides overrides;
   overrides.recordAll = true;
   applyOverrides(network, overrides);
-  // Keep the series sampled (k = 6) so both strides are exercised; a profile interval below Δt
-  // rounds to a stride of 1 step (max(1, round(interval/Δt))).
-  network.outputs.samplingInterval = 1e-4;
-  network.outputs.profileInterval = 1e-9;
   Simulation simulation(network);
   const long steps = simulation.plan().steps, stride = simulation.recording().sampleStride;
   const std::size_t samples = expectedSamples(steps, stride);
@@ -206,7 +202,7 @@ TEST(StreamedResults, RecorderBuffersDoNotGrowWithTheNumberOfSteps) {
     simulation.run();
     EXPECT_EQ(simulation.recordingBufferBytes(), before);
     const long steps = simulation.plan().steps;
-    EXPECT_EQ(sink.sampleRows, static_cast<std::size_t>(steps + 1));
+    EXPECT_EQ(sink.sampleRows, expectedSamples(steps, simulation.recording().sampleStride));
     EXPECT_EQ(sink.profileRows[0], static_cast<std::size_t>(steps + 1));
     EXPECT_LE(sink.largestSampleBlock, simulation.recording().sampleRowsPerBlock);
     EXPECT_DOUBLE_EQ(sink.lastTimes.back(), simulation.time());
