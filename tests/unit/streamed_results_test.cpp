@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -223,28 +225,23 @@ TEST(StreamedResults, StreamingMustStartBeforeTheFirstStep) {
 }
 
 TEST(StreamedResults, EveryPipeProfiledWithPipesAll) {
-  const NetworkDefinition network = testing::networkFromText(R"(
-simulation: {duration: 0.01}
-defaults: {dx: 1.0}
-nodes:
-  - {name: r, type: reservoir, head: 50}
-  - {name: j, type: junction}
-  - {name: v, type: end_valve, initial_flow: 0.001}
-pipes:
-  - {name: a, from: r, to: j, length: 10, diameter: 0.1, wave_speed: 1000}
-  - {name: b, from: j, to: v, length: 20, diameter: 0.1, wave_speed: 1000}
-outputs:
-  profiles: {pipes: all}
-)");
+  // The shipped tee, its profile list replaced by `all`.
+  std::ifstream file(testing::sourcePath("networks/tee_with_dead_end.yaml"));
+  std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const std::string listed = "profiles: {pipes: [branch], interval: 0.1}";
+  ASSERT_NE(text.find(listed), std::string::npos);
+  text.replace(text.find(listed), listed.size(), "profiles: {pipes: all, interval: 0.1}");
+  const NetworkDefinition network = loadNetworkText(text, "tee_with_dead_end.yaml");
   EXPECT_TRUE(network.outputs.profileEveryPipe);
   Simulation simulation(network);
   simulation.run();
   const Recording& recording = simulation.recording();
-  ASSERT_EQ(recording.profiles.size(), 2u);
-  for (std::size_t p = 0; p < 2; ++p) {
+  ASSERT_EQ(recording.profiles.size(), network.pipes.size());
+  const std::size_t rows = expectedSamples(simulation.plan().steps, recording.profiles.front().stride);
+  for (std::size_t p = 0; p < network.pipes.size(); ++p) {
     EXPECT_EQ(recording.profiles[p].pipe, static_cast<int>(p));
-    EXPECT_EQ(recording.profiles[p].time.size(), static_cast<std::size_t>(simulation.plan().steps + 1));
-    EXPECT_EQ(recording.profiles[p].head.size(), recording.profiles[p].time.size() * recording.profiles[p].position.size());
+    EXPECT_EQ(recording.profiles[p].time.size(), rows);
+    EXPECT_EQ(recording.profiles[p].head.size(), rows * recording.profiles[p].position.size());
   }
 }
 
