@@ -20,9 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-enum class OutputMode { memory, streamed, fullHistoryStreamed, fullHistoryDiscarded };
+enum class OutputMode { memory, streamed, fullHistoryStreamed, fullHistoryDiscarded, writtenAtTheEnd };
 const char* kModeNames[] = {"file outputs in memory (no file)", "file outputs streamed to results.h5",
-                            "full history streamed to results.h5", "full history, blocks discarded (recorder only)"};
+                            "full history streamed to results.h5", "full history, blocks discarded (recorder only)",
+                            "file outputs in memory, results.h5 written after the run"};
 
 // A sink that drops every block: the recorder's own copying without any file.
 class DiscardingSink final : public RecordingSink {
@@ -49,6 +50,9 @@ void referenceRunOutput(benchmark::State& state) {
     state.ResumeTiming();
     if (mode == OutputMode::memory) {
       simulation->run();
+    } else if (mode == OutputMode::writtenAtTheEnd) {
+      simulation->run();
+      writeRunOutputs(*simulation, directory.string());
     } else if (mode == OutputMode::fullHistoryDiscarded) {
       simulation->streamRecordingTo(discard);
       simulation->run();
@@ -66,7 +70,7 @@ void referenceRunOutput(benchmark::State& state) {
   state.counters["results_MB"] = bytes / 1e6;
   state.SetLabel(kModeNames[state.range(0)]);
 }
-BENCHMARK(referenceRunOutput)->Name("BM_ReferenceRunOutput")->DenseRange(0, 3)->ArgName("output")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(referenceRunOutput)->Name("BM_ReferenceRunOutput")->DenseRange(0, 4)->ArgName("output")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace surge
