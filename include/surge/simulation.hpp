@@ -19,10 +19,13 @@ namespace surge {
 // probe and profile values) go to the sink and stay empty here; the rest is always filled.
 struct Recording {
   long sampleStride = 1;
-  // Rows the recorder buffers before it hands a block to its sink: the chunk length of the streamed
-  // datasets. Fixed at construction, so the buffers do not grow with the number of steps.
+  // Rows the recorder buffers before it hands a block to its sink (one write per streamed dataset).
+  // Fixed at construction, so the buffers do not grow with the number of steps.
   std::size_t sampleRowsPerBlock = 1;
   std::size_t profileRowsPerBlock = 1;
+  // Rows the planned run records: samples (steps 0, k, 2k, ... and the last) and profile rows.
+  std::size_t plannedSamples = 0;
+  std::size_t plannedProfileRows = 0;
   std::vector<double> time;                   // s
   std::vector<std::vector<double>> nodeHead;  // m, [node][sample]
   struct PipeEnds {

@@ -1,7 +1,7 @@
 // results.h5: /time, /nodes/<name>/head, /pipes/<name>/{flow_start,flow_end,head_start,head_end},
 // /probes/<name>/{head,flow}, /pipes/<name>/profile/*, /pipes/<name>/envelope/*; a `units` attribute
 // on every dataset; the input YAML and the program version on the root group. Time series are
-// chunked along time with one chunk per recorder block, so each block is one whole-chunk write.
+// created at their planned size, each recorder block written into its place as one hyperslab.
 #include "io/results_file.hpp"
 
 #include <H5Cpp.h>
@@ -30,41 +30,37 @@ void writeFixedSeries(H5::Group& group, const std::string& name, const std::vect
   writeStringAttribute(dataset, "units", units);
 }
 
-// A time series of scalars (columns = 0) or of rows of `columns` values, growing along its first
-// dimension block by block. No chunk cache: every block is a whole chunk, written straight to the
-// file, so the library holds no data between blocks.
+// A time series of scalars (columns = 0) or of rows of `columns` values, written block by block
+// into a dataset of the planned number of rows. Contiguous, as a file written after the run: each
+// block is one hyperslab write straight to its place in the file, the library holds no data between
+// blocks, and the per-dataset metadata is the smallest HDF5 has (a chunked, extendible dataset costs
+// about 20 KB of memory per open dataset and its chunk index; docs/performance.md).
 class AppendableDataset {
  public:
-  AppendableDataset(H5::Group& group, const std::string& name, const std::string& units, hsize_t chunkRows,
+  AppendableDataset(H5::Group& group, const std::string& name, const std::string& units, hsize_t plannedRows,
                     hsize_t columns = 0)
-      : columns_(columns) {
-    const int rank = columns ? 2 : 1;
-    const hsize_t initial[2] = {0, columns}, maximum[2] = {H5S_UNLIMITED, columns}, chunk[2] = {chunkRows, columns};
-    H5::DSetCreatPropList creation;
-    creation.setChunk(rank, chunk);
-    // Every row is written, so a new chunk need not be filled first (that memset cost ~5 % of a
-    // full-history run).
-    creation.setFillTime(H5D_FILL_TIME_NEVER);
-    H5::DSetAccPropList access;
-    access.setChunkCache(0, 0, 1.0);
-    dataset_ = group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(rank, initial, maximum), creation, access);
+      : plannedRows_(plannedRows), columns_(columns) {
+    const hsize_t dims[2] = {plannedRows, columns};
+    dataset_ = group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(columns ? 2 : 1, dims));
     writeStringAttribute(dataset_, "units", units);
   }
 
   void append(const double* values, hsize_t rows) {
-    const int rank = columns_ ? 2 : 1;
-    const hsize_t extent[2] = {rows_ + rows, columns_}, offset[2] = {rows_, 0}, count[2] = {rows, columns_};
-    dataset_.extend(extent);
+    if (rows_ + rows > plannedRows_) {
+      throw H5::DataSetIException("append", "more rows than the planned run records (" + std::to_string(plannedRows_) + ")");
+    }
+    const hsize_t offset[2] = {rows_, 0}, count[2] = {rows, columns_};
     H5::DataSpace file = dataset_.getSpace();
     file.selectHyperslab(H5S_SELECT_SET, count, offset);
-    const H5::DataSpace memory(rank, count);
+    const H5::DataSpace memory(columns_ ? 2 : 1, count);
     dataset_.write(values, H5::PredType::NATIVE_DOUBLE, memory, file);
     rows_ += rows;
   }
+  bool complete() const { return rows_ == plannedRows_; }
 
  private:
   H5::DataSet dataset_;
-  hsize_t rows_ = 0, columns_ = 0;
+  hsize_t rows_ = 0, plannedRows_ = 0, columns_ = 0;
 };
 
 struct ProfileDatasets {
@@ -80,10 +76,11 @@ struct ResultsFile::Datasets {
   std::vector<std::string> pipeNames;     // [pipe], for the envelope groups
 };
 
-ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path) : datasets_(std::make_unique<Datasets>()) {
+ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path, std::size_t samples, std::size_t profileRows)
+    : datasets_(std::make_unique<Datasets>()) {
   const NetworkDefinition& network = simulation.network();
   const Recording& recording = simulation.recording();
-  const hsize_t sampleRows = recording.sampleRowsPerBlock;
+  const hsize_t sampleRows = samples;
   H5::Exception::dontPrint();
   H5::H5File& file = datasets_->file;
   file = H5::H5File(path, H5F_ACC_TRUNC);
@@ -126,7 +123,6 @@ ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path) 
       series.emplace_back(group, "flow", "m^3/s", sampleRows);
     }
   }
-  const hsize_t profileRows = recording.profileRowsPerBlock;
   for (const Recording::Profile& profile : recording.profiles) {
     H5::Group group = file.createGroup("/pipes/" + network.pipes[profile.pipe].name + "/profile");
     writeFixedSeries(group, "x", profile.position, "m");
@@ -152,6 +148,10 @@ void ResultsFile::appendProfile(const ProfileBlock& block) {
 
 void ResultsFile::finish(const Recording& recording) {
   H5::H5File& file = datasets_->file;
+  bool complete = true;
+  for (const AppendableDataset& series : datasets_->series) complete = complete && series.complete();
+  for (const ProfileDatasets& profile : datasets_->profiles) complete = complete && profile.time.complete();
+  if (!complete) throw H5::FileIException("finish", "fewer rows were recorded than the file was made for");
   for (const Recording::Envelope& envelope : recording.envelopes) {
     H5::Group group = file.createGroup("/pipes/" + datasets_->pipeNames[envelope.pipe] + "/envelope");
     writeFixedSeries(group, "x", envelope.position, "m");

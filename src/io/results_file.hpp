@@ -1,5 +1,6 @@
 // The results.h5 layout (docs/cli.md#resultsh5) written as a RecordingSink: metadata, groups and
-// empty extendible datasets when opened, every block appended as it comes, envelopes at the end.
+// datasets of their final size when opened, every block written in place as it comes, envelopes at
+// the end.
 #pragma once
 
 #include <memory>
@@ -12,13 +13,14 @@ namespace surge {
 
 class ResultsFile final : public RecordingSink {
  public:
-  // Creates (truncates) `path` for `simulation`, whose Recording gives the profiles, probes and
-  // block lengths. Throws H5::Exception when the file cannot be created.
-  ResultsFile(const Simulation& simulation, const std::string& path);
+  // Creates (truncates) `path` for `simulation`, whose Recording gives the profiles and probes, with
+  // `samples` rows per time series and `profileRows` per profile. Throws H5::Exception.
+  ResultsFile(const Simulation& simulation, const std::string& path, std::size_t samples, std::size_t profileRows);
   ~ResultsFile() override;
   void appendSamples(const SampleBlock& block) override;
   void appendProfile(const ProfileBlock& block) override;
-  // Writes the envelopes from the finished recording and closes the file.
+  // Writes the envelopes from the finished recording and closes the file; throws H5::Exception
+  // when a dataset did not receive all its rows.
   void finish(const Recording& recording);
 
  private:

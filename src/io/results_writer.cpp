@@ -75,9 +75,11 @@ void writeRunOutputs(const Simulation& simulation, const std::string& directory)
   try {
     reportingOutputErrors(paths, [&] {
       fs::create_directories(directory);
-      ResultsFile file(simulation, paths.resultsTemporary.string());
-      replayRecording(simulation.recording(), file);
-      file.finish(simulation.recording());
+      const Recording& recording = simulation.recording();
+      ResultsFile file(simulation, paths.resultsTemporary.string(), recording.time.size(),
+                       recording.profiles.empty() ? 0 : recording.profiles.front().time.size());
+      replayRecording(recording, file);
+      file.finish(recording);
       writeSummaryAndRename(simulation, paths);
     });
   } catch (...) {
@@ -108,7 +110,9 @@ StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string
       state_->createdDirectory = createDirectories(state_->directory);
       // Streaming first, so that reading the layout below hands no rows to memory on the way.
       simulation.streamRecordingTo(*this);
-      state_->file = std::make_unique<ResultsFile>(simulation, state_->paths.resultsTemporary.string());
+      const Recording& recording = simulation.recording();
+      state_->file = std::make_unique<ResultsFile>(simulation, state_->paths.resultsTemporary.string(),
+                                                   recording.plannedSamples, recording.plannedProfileRows);
     });
   } catch (...) {
     state_->discard();

@@ -22,9 +22,15 @@ constexpr std::size_t kMaxRowsPerBlock = 1024;
 constexpr std::size_t kTargetDatasetBlockBytes = std::size_t{1} << 20;
 constexpr std::size_t kBufferBudgetBytes = std::size_t{32} << 20;
 
-static std::size_t rowsPerBlock(std::size_t bytesPerRowOfOneDataset, std::size_t bytesPerRowOfAll) {
-  const std::size_t rows = std::min(kTargetDatasetBlockBytes / bytesPerRowOfOneDataset, kBufferBudgetBytes / bytesPerRowOfAll);
-  return std::clamp<std::size_t>(rows, 1, kMaxRowsPerBlock);
+static std::size_t rowsPerBlock(std::size_t bytesPerRowOfOneDataset, std::size_t bytesPerRowOfAll, std::size_t plannedRows) {
+  const std::size_t rows = std::min({kTargetDatasetBlockBytes / bytesPerRowOfOneDataset, kBufferBudgetBytes / bytesPerRowOfAll,
+                                     plannedRows, kMaxRowsPerBlock});
+  return std::max<std::size_t>(rows, 1);
+}
+
+// Rows of a series sampled every `stride` steps over `steps` steps: steps 0, k, 2k, ... and the last.
+static std::size_t plannedRowsOf(long steps, long stride) {
+  return static_cast<std::size_t>(steps / stride + 1 + (steps % stride != 0 ? 1 : 0));
 }
 
 Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
@@ -75,7 +81,8 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
   r.nodeExtremes.assign(network.nodes.size(), {-INFINITY, INFINITY, 0.0, 0.0});
 
   seriesCount_ = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), r.probes.size());
-  r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), seriesCount_ * sizeof(double));
+  r.plannedSamples = plannedRowsOf(plan.steps, r.sampleStride);
+  r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), seriesCount_ * sizeof(double), r.plannedSamples);
   samples_.assign(seriesCount_ * r.sampleRowsPerBlock, 0.0);
   std::size_t widestProfile = 0, profilePoints = 0;
   for (const Recording::Profile& profile : r.profiles) {
@@ -84,7 +91,9 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
   }
   if (!r.profiles.empty()) {
     // Per row: head and flow at every point, and the time, of every profile.
-    r.profileRowsPerBlock = rowsPerBlock(widestProfile * sizeof(double), (2 * profilePoints + r.profiles.size()) * sizeof(double));
+    r.plannedProfileRows = plannedRowsOf(plan.steps, profileStride);
+    r.profileRowsPerBlock = rowsPerBlock(widestProfile * sizeof(double), (2 * profilePoints + r.profiles.size()) * sizeof(double),
+                                         r.plannedProfileRows);
   }
   for (const Recording::Profile& profile : r.profiles) {
     ProfileBuffer buffer;
