@@ -189,7 +189,8 @@ TEST(StreamedResults, ExactNumberOfRowsWhenTheRunIsNotWholeBlocks) {
 
 TEST(StreamedResults, RecorderBuffersDoNotGrowWithTheNumberOfSteps) {
   // Two runs of the same network with full histories, one four times longer: the same buffer
-  // bytes before and after, the same blocks' size, and every row handed on.
+  // bytes before and after, the same blocks' size, and every row handed on. Both record more rows
+  // than one block (a run shorter than a block gets a smaller one), so the bytes must be equal.
   std::size_t bytes[2] = {0, 0};
   const double durations[2] = {0.1, 0.4};
   for (int run = 0; run < 2; ++run) {
