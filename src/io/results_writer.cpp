@@ -36,7 +36,7 @@ void reportingOutputErrors(const OutputPaths& paths, Write&& write) {
   } catch (const H5::Exception& error) {
     throw OutputError("cannot write " + paths.results.string() + ": " + error.getDetailMsg());
   } catch (const fs::filesystem_error& error) {
-    throw OutputError(std::string("filesystem error: ") + error.what());
+    throw OutputError(error.what());  // "filesystem error: ..." already
   }
 }
 
