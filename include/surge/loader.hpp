@@ -24,6 +24,9 @@ struct RunOverrides {
   std::optional<double> dx;
   std::optional<FrictionModel> friction;
   std::optional<double> duration;
+  // Full histories: head and flow at every grid point of every pipe at every step (profiles of
+  // every pipe, interval one step); the series keep the file's sampling interval.
+  bool recordAll = false;
 };
 void applyOverrides(NetworkDefinition& network, const RunOverrides& overrides);
 

@@ -142,7 +142,8 @@ struct OutputDefinition {
   std::optional<double> samplingInterval;  // s; every step when absent
   std::vector<ProbeDefinition> probes;
   std::vector<std::pair<std::string, SourceLocation>> profilePipes;
-  std::optional<double> profileInterval;  // s
+  bool profileEveryPipe = false;  // `profiles: {pipes: all}` or `surge run --record-all`: every pipe, file order
+  std::optional<double> profileInterval;  // s; 0 (only from `--record-all`, never a file): every step
   std::vector<std::pair<std::string, SourceLocation>> envelopePipes;
 };
 
