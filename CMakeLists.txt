@@ -21,6 +21,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 
 # Warnings on the project's own targets only; no FMA contraction so results do not
 # depend on whether the compiler fuses multiply-adds (determinism across builds).
@@ -61,6 +62,8 @@ add_library(surge
   src/simulation/simulation.cpp
   src/simulation/recorder.cpp
   src/simulation/mass_balance.cpp
+  src/simulation/thread_pool.cpp
+  src/simulation/work_partition.cpp
   src/study/time_series.cpp
   src/study/error_metrics.cpp
   src/study/reference_csv.cpp
@@ -91,7 +94,7 @@ if(SURGE_VECTOR_CLONES)
 endif()
 target_link_libraries(surge
   PUBLIC Eigen3::Eigen
-  PRIVATE surge_options yaml-cpp nlohmann_json::nlohmann_json hdf5::hdf5_cpp hdf5::hdf5)
+  PRIVATE surge_options yaml-cpp nlohmann_json::nlohmann_json hdf5::hdf5_cpp hdf5::hdf5 Threads::Threads)
 
 add_executable(surge_cli src/cli/main.cpp src/cli/progress.cpp src/cli/study_commands.cpp
   src/cli/regress_command.cpp)

@@ -86,6 +86,10 @@ class Simulation {
   void run(const std::function<void(long, long)>& progress = {});
   // Advances a single step (for tests and embedding).
   void step();
+  // Runs the stages of every following step on `threads` threads (0: one per hardware thread),
+  // at most one per pipe; 1, the default, runs serially. Results are bitwise the same for any count.
+  void setThreads(int threads);
+  int threads() const;  // worker threads in use (≥ 1)
 
   const NetworkDefinition& network() const;
   const TimeStepPlan& plan() const;

@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   std::string runFile, outDirectory = "out";
   surge::RunOverrides overrides;
   bool quiet = false;
+  int threads = 1;
   CLI::App* run = app.add_subcommand("run", "Simulate a network and write DIR/results.h5 and DIR/summary.json");
   run->add_option("network", runFile, "Network file (YAML)")->required()->type_name("NETWORK.yaml");
   run->add_option("--out,-o", outDirectory, "Output directory, created when missing")->capture_default_str()->type_name("DIR");
@@ -82,6 +83,12 @@ int main(int argc, char** argv) {
          "--duration", [&](double duration) { overrides.duration = duration; }, "Simulated time in s")
       ->check(CLI::PositiveNumber)
       ->type_name("S");
+  run->add_option("--threads,-j", threads,
+                  "Threads for the stages over pipes and nodes (0: one per hardware thread); results are "
+                  "bitwise the same for any count")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("N");
   run->add_flag("--quiet,-q", quiet, "No progress bar and no summary on the terminal");
   run->footer(
       "Writes results.h5 (HDF5: /time, /nodes/<name>/head, /pipes/<name>/{flow,head}_{start,end}, probes,\n"
@@ -134,6 +141,7 @@ int main(int argc, char** argv) {
     surge::applyOverrides(network, overrides);
     surge::validateNetwork(network);
     surge::Simulation simulation(std::move(network));
+    simulation.setThreads(threads);
     surge::ProgressBar progress(!quiet && surge::standardErrorIsTerminal());
     simulation.run(progress.callback());
     progress.finish();

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
+#include <sys/resource.h>
 
 #include "surge/friction.hpp"
 #include "surge/results_writer.hpp"
@@ -46,6 +47,14 @@ std::vector<VapourWarning> vapourWarnings(const Simulation& simulation) {
   return warnings;
 }
 
+// Bytes: the kernel's high-water mark of this process's resident memory so far (Linux reports
+// ru_maxrss in KiB), i.e. loading, set-up and the run with its recording; 0 if unavailable.
+long peakResidentBytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return usage.ru_maxrss * 1024L;
+}
+
 }  // namespace
 
 std::string summaryJson(const Simulation& simulation) {
@@ -58,12 +67,16 @@ std::string summaryJson(const Simulation& simulation) {
   summary["network"] = network.name;
   summary["network_file"] = network.sourceFile;
   summary["units"] = {{"time", "s"}, {"head", "m"}, {"flow", "m^3/s"}, {"length", "m"}, {"wave_speed", "m/s"},
-                      {"wave_speed_adjustment", "fraction (c_used / c_input - 1)"}};
+                      {"wave_speed_adjustment", "fraction (c_used / c_input - 1)"},
+                      {"wall_seconds", "s, wall-clock time of the time-stepping loop"},
+                      {"peak_rss_bytes", "bytes, peak resident memory of the process (getrusage ru_maxrss)"}};
   summary["duration"] = simulation.time();
   summary["time_step"] = plan.dt;
   summary["steps"] = simulation.stepsTaken();
   summary["limiting_pipe"] = plan.limitingPipe;
   summary["wall_seconds"] = simulation.wallSeconds();
+  summary["threads"] = simulation.threads();
+  summary["peak_rss_bytes"] = peakResidentBytes();
   const MassBalanceReport& balance = simulation.massBalance();
   // Stored-volume change against integrated net inflow over the run (docs/theory.md §Verification).
   summary["mass_balance"] = {{"largest_error_m3", balance.largestError},
@@ -170,7 +183,8 @@ std::string summaryText(const Simulation& simulation) {
         << network.fluid.vapourPressureHead() << " m) at " << warning.element << (atNode ? ", t = " : ", x = ")
         << warning.where << (atNode ? " s" : " m") << ": cavitation is not modelled, results there are not physical\n";
   }
-  out << "  run time " << simulation.wallSeconds() << " s\n";
+  out << "  run time " << simulation.wallSeconds() << " s on " << simulation.threads() << " thread(s), peak memory "
+      << static_cast<double>(peakResidentBytes()) / (1024.0 * 1024.0) << " MiB\n";
   return out.str();
 }
 

@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
+#include <unordered_map>
+#include <utility>
 
 #include "node/dead_end.hpp"
 #include "node/end_valve.hpp"
@@ -19,6 +23,8 @@
 #include "segment/sph_segment.hpp"
 #include "simulation/mass_balance.hpp"
 #include "simulation/recorder.hpp"
+#include "simulation/thread_pool.hpp"
+#include "simulation/work_partition.hpp"
 #include "surge/friction.hpp"
 #include "surge/valve_maneuver.hpp"
 
@@ -44,8 +50,18 @@ struct Simulation::Impl {
   std::vector<DeadEndNode> deadEnds;
   std::vector<EndValveNode> valves;
   std::vector<double> nodeHead;
+  // Node index by name, for set-up: NetworkDefinition::findNode is a linear search, and once per pipe
+  // end it made the set-up of a 10 000-pipe network quadratic.
+  std::unordered_map<std::string, int> nodeIndexByName;
   std::unique_ptr<Recorder> recorder;
   std::unique_ptr<MassBalance> massBalance;
+  // Threads (docs/performance.md §Threads): what each worker computes in the parallel stages of a
+  // step. One block holding everything when the run is serial; no pool then.
+  struct WorkerBlock {
+    IndexRange pipes, reservoirs, junctions, deadEnds, valves;
+  };
+  std::vector<WorkerBlock> blocks;
+  std::unique_ptr<ThreadPool> pool;
   long step = 0;
   double wallSeconds = 0.0;
   double headBound = 0.0;  // m, runaway bound of checkFinite
@@ -53,8 +69,10 @@ struct Simulation::Impl {
   explicit Impl(NetworkDefinition definition) : network(std::move(definition)) {
     plan = planTimeSteps(network);
     steady = solveSteadyState(network);
+    for (std::size_t n = 0; n < network.nodes.size(); ++n) nodeIndexByName.emplace(network.nodes[n].name, static_cast<int>(n));
     buildSegments();
     buildNodes();
+    partitionWork(1);
     nodeHead = steady.nodeHead;
     headBound = runawayHeadBound();
     recorder = std::make_unique<Recorder>(network, plan);
@@ -113,8 +131,8 @@ struct Simulation::Impl {
           pipe, network.frictionOf(pipe), network.fluid,
           {grid.dx, plan.dt, grid.waveSpeed, network.duration, grid.reaches + 1}, flow, frictionTables);
       frictionInfo.push_back(friction.info);
-      const double startHead = steady.nodeHead[network.findNode(pipe.startNode) - network.nodes.data()];
-      const double endHead = steady.nodeHead[network.findNode(pipe.endNode) - network.nodes.data()];
+      const double startHead = steady.nodeHead[nodeIndexByName.at(pipe.startNode)];
+      const double endHead = steady.nodeHead[nodeIndexByName.at(pipe.endNode)];
       if (network.solverOf(pipe) == SolverKind::moc) {
         MocSegmentParameters parameters;
         parameters.reaches = grid.reaches;
@@ -188,28 +206,130 @@ struct Simulation::Impl {
     }
   }
 
-  void advanceOneStep() {
-    const double time = (step + 1) * plan.dt;
-    for (std::size_t p = 0; p < segments.size(); ++p) {
+  // Splits pipes and nodes into one contiguous block per worker, balanced by work: a pipe costs its
+  // grid points plus a fixed per-pipe part (two relations, the virtual advance, the end updates;
+  // about as much as kPipeOverheadPoints interior points in the MOC kernel), a node its ends.
+  static constexpr double kPipeOverheadPoints = 8.0;
+  void partitionWork(int workers) {
+    std::vector<double> pipeWork;
+    for (const auto& segment : segments) pipeWork.push_back(segment->points() + kPipeOverheadPoints);
+    auto byEnds = [](const auto& nodes) {
+      std::vector<double> work;
+      for (const auto& node : nodes) work.push_back(1.0 + endsOf(node));
+      return work;
+    };
+    const std::vector<IndexRange> pipes = contiguousBlocks(pipeWork, workers);
+    const std::vector<IndexRange> reservoirBlocks = contiguousBlocks(byEnds(reservoirs), workers);
+    const std::vector<IndexRange> junctionBlocks = contiguousBlocks(byEnds(junctions), workers);
+    const std::vector<IndexRange> deadEndBlocks = contiguousBlocks(byEnds(deadEnds), workers);
+    const std::vector<IndexRange> valveBlocks = contiguousBlocks(byEnds(valves), workers);
+    blocks.clear();
+    for (int w = 0; w < workers; ++w) {
+      blocks.push_back({pipes[w], reservoirBlocks[w], junctionBlocks[w], deadEndBlocks[w], valveBlocks[w]});
+    }
+  }
+  static int endsOf(const ReservoirNode& node) { return node.endCount; }
+  static int endsOf(const JunctionNode& node) { return node.endCount; }
+  static int endsOf(const DeadEndNode&) { return 1; }
+  static int endsOf(const EndValveNode&) { return 1; }
+
+  // `threads` workers (0: every hardware thread), at most one per pipe.
+  void useThreads(int threads) {
+    if (threads <= 0) threads = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+    const int workers = std::max(1, std::min<int>(threads, static_cast<int>(segments.size())));
+    pool.reset();
+    if (workers > 1) pool = std::make_unique<ThreadPool>(workers);
+    partitionWork(workers);
+  }
+  int workers() const { return static_cast<int>(blocks.size()); }
+
+  // The parallel stages of a step on one worker's block. Each pipe and node is computed by the same
+  // code whatever the block, and every stage only writes what its own pipes or nodes own (their
+  // relations, end states, node heads, segment state), so results do not depend on the thread count.
+  void endRelations(IndexRange pipes) {
+    for (int p = pipes.begin; p < pipes.end; ++p) {
       relations[2 * p] = segments[p]->startRelation();
       relations[2 * p + 1] = segments[p]->endRelation();
     }
+  }
+  void solveNodes(const WorkerBlock& block, double time) {
     const int* ends = nodeEnds.data();
-    for (const ReservoirNode& node : reservoirs) nodeHead[node.node] = solveReservoir(node, ends, relations.data(), endStates.data());
-    for (const JunctionNode& node : junctions) nodeHead[node.node] = solveJunction(node, ends, relations.data(), endStates.data());
-    for (const DeadEndNode& node : deadEnds) nodeHead[node.node] = solveDeadEnd(node, relations.data(), endStates.data());
-    for (const EndValveNode& node : valves) {
-      nodeHead[node.node] = solveEndValve(node, valveOpening(*node.maneuver, time), relations.data(), endStates.data());
+    EndRelation* r = relations.data();
+    EndState* states = endStates.data();
+    for (int k = block.reservoirs.begin; k < block.reservoirs.end; ++k) {
+      nodeHead[reservoirs[k].node] = solveReservoir(reservoirs[k], ends, r, states);
     }
-    for (std::size_t p = 0; p < segments.size(); ++p) segments[p]->advance(endStates[2 * p], endStates[2 * p + 1]);
+    for (int k = block.junctions.begin; k < block.junctions.end; ++k) {
+      nodeHead[junctions[k].node] = solveJunction(junctions[k], ends, r, states);
+    }
+    for (int k = block.deadEnds.begin; k < block.deadEnds.end; ++k) {
+      nodeHead[deadEnds[k].node] = solveDeadEnd(deadEnds[k], r, states);
+    }
+    for (int k = block.valves.begin; k < block.valves.end; ++k) {
+      const EndValveNode& node = valves[k];
+      nodeHead[node.node] = solveEndValve(node, valveOpening(*node.maneuver, time), r, states);
+    }
+  }
+  // Segment interiors, then each pipe's pre-smoothing windows in their listed order (as a serial
+  // pass after all advances would apply them: a window touches its own pipe only). `step` is
+  // already the new time level.
+  void advanceSegments(IndexRange pipes) {
+    for (int p = pipes.begin; p < pipes.end; ++p) segments[p]->advance(endStates[2 * p], endStates[2 * p + 1]);
     for (const PresmoothingWindow& window : presmoothing) {
-      if (step + 1 >= window.firstStep && step + 1 <= window.lastStep) segments[window.pipe]->smoothFlow();
+      if (window.pipe < pipes.begin || window.pipe >= pipes.end) continue;
+      if (step >= window.firstStep && step <= window.lastStep) segments[window.pipe]->smoothFlow();
     }
-    ++step;
+  }
+  // After the step, three passes that each read every pipe in a fixed order: the failure check, the
+  // recording (skipped when the check fails, as the run stops there) and the mass balance.
+  void checkAndRecord(double time) {
     checkFinite(time);
     recorder->record(step, time, nodeHead, segments);
+  }
+  void balanceMass() {
     const long stride = recorder->recording().sampleStride;
     massBalance->afterStep(segments, step % stride == 0 || step == plan.steps);
+  }
+
+  void runStages(int worker, double time) {
+    const WorkerBlock& block = blocks[worker];
+    endRelations(block.pipes);
+    if (pool) pool->barrier();
+    solveNodes(block, time);
+    if (pool) pool->barrier();
+    advanceSegments(block.pipes);
+  }
+  // With threads, the three serial passes are independent readers of the new state (each writes only
+  // its own results), so they run side by side, each unchanged and whole on one worker: the mass
+  // balance on the last worker, check and recording on the first (the check's failure is rethrown
+  // by the caller).
+  double stageTime = 0.0;               // s, the new time level, for the workers of the running step
+  std::exception_ptr stageFailure;      // a NumericalFailure of the running step's check
+  static void runStepOnWorker(void* context, int worker) noexcept {
+    Impl& impl = *static_cast<Impl*>(context);
+    impl.runStages(worker, impl.stageTime);
+    impl.pool->barrier();
+    if (worker == impl.workers() - 1) impl.balanceMass();
+    if (worker != 0) return;
+    try {
+      impl.checkAndRecord(impl.stageTime);
+    } catch (...) {
+      impl.stageFailure = std::current_exception();
+    }
+  }
+
+  void advanceOneStep() {
+    ++step;
+    const double time = step * plan.dt;
+    if (!pool) {
+      runStages(0, time);
+      checkAndRecord(time);
+      balanceMass();
+      return;
+    }
+    stageTime = time;
+    pool->run(&runStepOnWorker, this);
+    if (stageFailure) std::rethrow_exception(std::exchange(stageFailure, nullptr));
   }
 
   // Failure detection (issue #7). A diverging scheme grows geometrically, so a bound far above any
@@ -331,6 +451,8 @@ void Simulation::run(const std::function<void(long, long)>& progress) {
 }
 
 void Simulation::step() { impl_->advanceOneStep(); }
+void Simulation::setThreads(int threads) { impl_->useThreads(threads); }
+int Simulation::threads() const { return impl_->workers(); }
 const NetworkDefinition& Simulation::network() const { return impl_->network; }
 const TimeStepPlan& Simulation::plan() const { return impl_->plan; }
 const SteadyState& Simulation::steadyState() const { return impl_->steady; }

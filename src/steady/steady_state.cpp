@@ -117,8 +117,13 @@ SteadyState solveSteadyState(const NetworkDefinition& network) {
       worst = std::max(worst, std::abs(residual[row]));
     }
     state.iterations = iteration - 1;
-    if (state.headResidual < 1e-12 * std::max(1.0, std::abs(meanReservoirHead)) && state.flowResidual < 1e-14 * flowScale &&
-        iteration > 1) {
+    // A continuity residual cannot fall below the rounding of the flows it sums (a few ulps of the
+    // largest one), so the flow tolerance grows with the largest flow: a fixed 1e-14 · flowScale is
+    // unreachable in a large network whose supply main carries thousands of demands.
+    double largestFlow = flowScale;
+    for (double flow : state.pipeFlow) largestFlow = std::max(largestFlow, std::abs(flow));
+    if (state.headResidual < 1e-12 * std::max(1.0, std::abs(meanReservoirHead)) &&
+        state.flowResidual < 1e-14 * largestFlow && iteration > 1) {
       return state;
     }
     jacobian.setFromTriplets(entries.begin(), entries.end());

@@ -1,42 +1,125 @@
 // The same run twice gives bitwise identical results (issue #5): no uninitialised state, no order
-// that depends on addresses or timing. Checked on a network that exercises both solvers, a history
-// friction term and every recorded quantity.
+// that depends on addresses or timing. And the same run on 1, 2 or 3 threads gives bitwise identical
+// results (issue #8): every pipe and node is computed by the same code whatever the partition, and
+// the reductions (failure check, recording, mass balance) stay serial in a fixed order. Checked on
+// a network that exercises both solvers, a history friction term, pre-smoothing and every recorded
+// quantity, and on the 182-pipe looped grid of networks/large.
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <optional>
 
 #include "test_networks.hpp"
 
 namespace surge {
 namespace {
 
-Recording runMixedNetwork() {
+// The mixed network with Vardy–Brown friction everywhere and SPH pre-smoothing on its SPH pipe, so
+// the windows of pre-smoothing fall on one worker's block. `duration` s (the file's when absent).
+NetworkDefinition mixedNetwork(std::optional<double> duration = std::nullopt) {
   NetworkDefinition network = loadNetworkFile(testing::sourcePath("networks/mixed_moc_sph_series.yaml"));
   RunOverrides overrides;
   overrides.friction = FrictionModel::vardy_brown;
+  overrides.duration = duration;
   applyOverrides(network, overrides);
+  for (PipeDefinition& pipe : network.pipes) {
+    if (pipe.solver == SolverKind::sph) {
+      SphSettings settings = network.sphOf(pipe);
+      settings.presmoothingSteps = 3;
+      pipe.sph = settings;
+    }
+  }
+  return network;
+}
+
+struct RunResult {
+  Recording recording;
+  std::vector<std::vector<double>> finalHeads, finalFlows;  // [pipe][point]
+  MassBalanceReport massBalance;
+};
+
+RunResult runOn(NetworkDefinition network, int threads) {
   Simulation simulation(std::move(network));
+  simulation.setThreads(threads);
   simulation.run();
-  return simulation.recording();
+  RunResult run{simulation.recording(), {}, {}, simulation.massBalance()};
+  for (std::size_t p = 0; p < simulation.network().pipes.size(); ++p) {
+    run.finalHeads.push_back(simulation.pipeHeads(static_cast<int>(p)));
+    run.finalFlows.push_back(simulation.pipeFlows(static_cast<int>(p)));
+  }
+  return run;
 }
 
 bool bitwiseEqual(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
+bool bitwiseEqual(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
 
-TEST(Determinism, TheSameRunTwiceIsBitwiseIdentical) {
-  const Recording first = runMixedNetwork(), second = runMixedNetwork();
-  ASSERT_TRUE(bitwiseEqual(first.time, second.time));
-  for (std::size_t n = 0; n < first.nodeHead.size(); ++n) EXPECT_TRUE(bitwiseEqual(first.nodeHead[n], second.nodeHead[n])) << n;
-  for (std::size_t p = 0; p < first.pipeEnds.size(); ++p) {
-    EXPECT_TRUE(bitwiseEqual(first.pipeEnds[p].flowStart, second.pipeEnds[p].flowStart)) << p;
-    EXPECT_TRUE(bitwiseEqual(first.pipeEnds[p].headEnd, second.pipeEnds[p].headEnd)) << p;
+void expectBitwiseEqual(const RunResult& first, const RunResult& second) {
+  const Recording &a = first.recording, &b = second.recording;
+  ASSERT_TRUE(bitwiseEqual(a.time, b.time));
+  ASSERT_EQ(a.nodeHead.size(), b.nodeHead.size());
+  for (std::size_t n = 0; n < a.nodeHead.size(); ++n) EXPECT_TRUE(bitwiseEqual(a.nodeHead[n], b.nodeHead[n])) << "node " << n;
+  for (std::size_t n = 0; n < a.nodeExtremes.size(); ++n) {
+    EXPECT_TRUE(bitwiseEqual(a.nodeExtremes[n].headMax, b.nodeExtremes[n].headMax)) << "node " << n;
+    EXPECT_TRUE(bitwiseEqual(a.nodeExtremes[n].headMin, b.nodeExtremes[n].headMin)) << "node " << n;
   }
-  for (std::size_t k = 0; k < first.probes.size(); ++k) EXPECT_TRUE(bitwiseEqual(first.probes[k].head, second.probes[k].head));
-  for (std::size_t k = 0; k < first.envelopes.size(); ++k) {
-    EXPECT_TRUE(bitwiseEqual(first.envelopes[k].headMax, second.envelopes[k].headMax));
-    EXPECT_TRUE(bitwiseEqual(first.envelopes[k].headMin, second.envelopes[k].headMin));
+  ASSERT_EQ(a.pipeEnds.size(), b.pipeEnds.size());
+  for (std::size_t p = 0; p < a.pipeEnds.size(); ++p) {
+    EXPECT_TRUE(bitwiseEqual(a.pipeEnds[p].flowStart, b.pipeEnds[p].flowStart)) << "pipe " << p;
+    EXPECT_TRUE(bitwiseEqual(a.pipeEnds[p].flowEnd, b.pipeEnds[p].flowEnd)) << "pipe " << p;
+    EXPECT_TRUE(bitwiseEqual(a.pipeEnds[p].headStart, b.pipeEnds[p].headStart)) << "pipe " << p;
+    EXPECT_TRUE(bitwiseEqual(a.pipeEnds[p].headEnd, b.pipeEnds[p].headEnd)) << "pipe " << p;
+    EXPECT_TRUE(bitwiseEqual(first.finalHeads[p], second.finalHeads[p])) << "pipe " << p;
+    EXPECT_TRUE(bitwiseEqual(first.finalFlows[p], second.finalFlows[p])) << "pipe " << p;
   }
+  for (std::size_t k = 0; k < a.probes.size(); ++k) {
+    EXPECT_TRUE(bitwiseEqual(a.probes[k].head, b.probes[k].head));
+    EXPECT_TRUE(bitwiseEqual(a.probes[k].flow, b.probes[k].flow));
+  }
+  for (std::size_t k = 0; k < a.envelopes.size(); ++k) {
+    EXPECT_TRUE(bitwiseEqual(a.envelopes[k].headMax, b.envelopes[k].headMax));
+    EXPECT_TRUE(bitwiseEqual(a.envelopes[k].headMin, b.envelopes[k].headMin));
+  }
+  EXPECT_TRUE(bitwiseEqual(first.massBalance.largestError, second.massBalance.largestError));
+  EXPECT_TRUE(bitwiseEqual(first.massBalance.largestStoredChange, second.massBalance.largestStoredChange));
+}
+
+TEST(Determinism, TheSameRunTwiceIsBitwiseIdentical) { expectBitwiseEqual(runOn(mixedNetwork(), 1), runOn(mixedNetwork(), 1)); }
+
+// Shortened runs keep the suite fast: 0.2 s takes the closure front through the narrow and the SPH
+// pipe (and covers the pre-smoothing windows), 1.5 s lets the grid's closure (0.5 … 1 s) spread
+// through its loops.
+TEST(Determinism, ThreadCountDoesNotChangeAMixedNetworksResults) {
+  const RunResult serial = runOn(mixedNetwork(0.2), 1);
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    expectBitwiseEqual(serial, runOn(mixedNetwork(0.2), threads));
+  }
+}
+
+TEST(Determinism, ThreadCountDoesNotChangeALargeGridsResults) {
+  NetworkDefinition grid = loadNetworkFile(testing::sourcePath("networks/large/grid_10x10.yaml"));
+  RunOverrides overrides;
+  overrides.duration = 1.5;
+  applyOverrides(grid, overrides);
+  ASSERT_GE(grid.pipes.size(), 150U);  // enough pipes that every worker gets a block of many
+  const RunResult serial = runOn(grid, 1);
+  EXPECT_GT(serial.recording.time.size(), 10U);
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    expectBitwiseEqual(serial, runOn(grid, threads));
+  }
+}
+
+TEST(Determinism, ThreadsAreCappedAtOnePerPipe) {
+  Simulation simulation(mixedNetwork());
+  EXPECT_EQ(simulation.threads(), 1);
+  simulation.setThreads(8);
+  EXPECT_EQ(simulation.threads(), 3);  // three pipes
+  simulation.setThreads(0);            // one per hardware thread, still at most one per pipe
+  EXPECT_GE(simulation.threads(), 1);
+  EXPECT_LE(simulation.threads(), 3);
 }
 
 }  // namespace
