@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <optional>
 
+#include "surge/results_writer.hpp"
 #include "test_networks.hpp"
 
 namespace surge {
@@ -120,6 +122,18 @@ TEST(Determinism, ThreadsAreCappedAtOnePerPipe) {
   simulation.setThreads(0);            // one per hardware thread, still at most one per pipe
   EXPECT_GE(simulation.threads(), 1);
   EXPECT_LE(simulation.threads(), 3);
+}
+
+TEST(Determinism, SummaryReportsThreadsAndPeakMemory) {
+  Simulation simulation(mixedNetwork(0.05));
+  simulation.setThreads(2);
+  simulation.run();
+  const nlohmann::json summary = nlohmann::json::parse(summaryJson(simulation));
+  EXPECT_EQ(summary["threads"], 2);
+  // The test process has mapped GoogleTest, surge and the C++ runtime and run a network: its peak
+  // resident memory is well above 1 MiB whatever the machine (a unit mix-up of KiB would fail this).
+  EXPECT_GT(summary["peak_rss_bytes"].get<double>(), 1024.0 * 1024.0);
+  EXPECT_EQ(summary["units"]["peak_rss_bytes"].get<std::string>().rfind("bytes", 0), 0U);
 }
 
 }  // namespace
