@@ -18,15 +18,24 @@ class MassBalance {
  public:
   // `storage[p]` = g A_p / c_p² · Δx_p (m² per m of head per reach) for each pipe.
   MassBalance(std::vector<double> storage, const std::vector<std::unique_ptr<PipeSegment>>& segments, double dt);
-  // After every step: accumulates the inflow; `evaluate` also compares the stored volume.
-  void afterStep(const std::vector<std::unique_ptr<PipeSegment>>& segments, bool evaluate);
+  // After each step, per pipe, on the thread that advanced it (its data is in that core's cache):
+  // its net inflow and, when `evaluate`, its stored volume. Writes only pipe p's entries.
+  void measurePipe(std::size_t p, const PipeSegment& segment, bool evaluate) {
+    pipeInflow_[p] = segment.startFlow() - segment.endFlow();
+    if (evaluate) pipeVolume_[p] = storedVolumeOf(p, segment);
+  }
+  // After every step, once every pipe is measured: sums the pipes in pipe order (so the totals do
+  // not depend on which thread measured which pipe), accumulates the inflow and, when `evaluate`,
+  // compares the stored volume.
+  void afterStep(bool evaluate);
   const MassBalanceReport& report() const { return report_; }
 
  private:
-  double storedVolume(const std::vector<std::unique_ptr<PipeSegment>>& segments) const;
-  double netInflow(const std::vector<std::unique_ptr<PipeSegment>>& segments) const;
+  double storedVolumeOf(std::size_t p, const PipeSegment& segment) const;
+  static double sum(const std::vector<double>& perPipe);
 
   std::vector<double> storage_;
+  std::vector<double> pipeInflow_, pipeVolume_;  // m³/s and m³, [pipe], of the last measurement
   double dt_, initialVolume_ = 0.0, inflowIntegral_ = 0.0, lastInflow_ = 0.0;
   MassBalanceReport report_;
 };

@@ -83,6 +83,10 @@ struct Simulation::Impl {
     }
     massBalance = std::make_unique<MassBalance>(std::move(storage), segments, plan.dt);
     recorder->record(0, 0.0, nodeHead, segments);
+    for (std::size_t p = 0; p < segments.size(); ++p) {  // the first step's; each step forms the next's
+      relations[2 * p] = segments[p]->startRelation();
+      relations[2 * p + 1] = segments[p]->endRelation();
+    }
   }
 
   // Seed §6 ("the first seven time steps after commencing the valve maneuver, two steps before valve
@@ -211,6 +215,9 @@ struct Simulation::Impl {
   // about as much as kPipeOverheadPoints interior points in the MOC kernel), a node its ends.
   static constexpr double kPipeOverheadPoints = 8.0;
   void partitionWork(int workers) {
+    // The pipe stage walks the windows along its pipes; stable, so one pipe's keep their order.
+    std::stable_sort(presmoothing.begin(), presmoothing.end(),
+                     [](const PresmoothingWindow& a, const PresmoothingWindow& b) { return a.pipe < b.pipe; });
     std::vector<double> pipeWork;
     for (const auto& segment : segments) pipeWork.push_back(segment->points() + kPipeOverheadPoints);
     auto byEnds = [](const auto& nodes) {
@@ -245,13 +252,8 @@ struct Simulation::Impl {
 
   // The parallel stages of a step on one worker's block. Each pipe and node is computed by the same
   // code whatever the block, and every stage only writes what its own pipes or nodes own (their
-  // relations, end states, node heads, segment state), so results do not depend on the thread count.
-  void endRelations(IndexRange pipes) {
-    for (int p = pipes.begin; p < pipes.end; ++p) {
-      relations[2 * p] = segments[p]->startRelation();
-      relations[2 * p + 1] = segments[p]->endRelation();
-    }
-  }
+  // relations, end states, node heads, segment state, mass-balance entries), so results do not
+  // depend on the thread count.
   void solveNodes(const WorkerBlock& block, double time) {
     const int* ends = nodeEnds.data();
     EndRelation* r = relations.data();
@@ -270,66 +272,96 @@ struct Simulation::Impl {
       nodeHead[node.node] = solveEndValve(node, valveOpening(*node.maneuver, time), r, states);
     }
   }
-  // Segment interiors, then each pipe's pre-smoothing windows in their listed order (as a serial
-  // pass after all advances would apply them: a window touches its own pipe only). `step` is
-  // already the new time level.
-  void advanceSegments(IndexRange pipes) {
-    for (int p = pipes.begin; p < pipes.end; ++p) segments[p]->advance(endStates[2 * p], endStates[2 * p + 1]);
-    for (const PresmoothingWindow& window : presmoothing) {
-      if (window.pipe < pipes.begin || window.pipe >= pipes.end) continue;
-      if (step >= window.firstStep && step <= window.lastStep) segments[window.pipe]->smoothFlow();
+  // The mass balance compares stored volumes at the sampled steps and the last one.
+  bool balanceEvaluatedAt(long newStep) const {
+    return newStep % recorder->recording().sampleStride == 0 || newStep == plan.steps;
+  }
+  // The pipe stage, in one pass per pipe while its data is in cache: advance the interior, apply the
+  // pipe's pre-smoothing windows (in their listed order), measure it for the mass balance, and form
+  // its end relations for the next step's node solves (they depend only on its new state).
+  // `newStep` is the new time level; `presmoothing` is ordered by pipe (partitionWork).
+  void advancePipes(IndexRange pipes, long newStep) {
+    const bool evaluate = balanceEvaluatedAt(newStep);
+    auto window = std::lower_bound(presmoothing.begin(), presmoothing.end(), pipes.begin,
+                                   [](const PresmoothingWindow& w, int pipe) { return w.pipe < pipe; });
+    for (int p = pipes.begin; p < pipes.end; ++p) {
+      PipeSegment& segment = *segments[p];
+      segment.advance(endStates[2 * p], endStates[2 * p + 1]);
+      for (; window != presmoothing.end() && window->pipe == p; ++window) {
+        if (newStep >= window->firstStep && newStep <= window->lastStep) segment.smoothFlow();
+      }
+      massBalance->measurePipe(p, segment, evaluate);
+      relations[2 * p] = segment.startRelation();
+      relations[2 * p + 1] = segment.endRelation();
     }
   }
-  // After the step, three passes that each read every pipe in a fixed order: the failure check, the
-  // recording (skipped when the check fails, as the run stops there) and the mass balance.
+  // After the step, passes that read every pipe or node in a fixed order: the failure check and the
+  // recording (skipped when the check fails, as the run stops there), and the mass balance's sums.
   void checkAndRecord(double time) {
     checkFinite(time);
     recorder->record(step, time, nodeHead, segments);
   }
-  void balanceMass() {
-    const long stride = recorder->recording().sampleStride;
-    massBalance->afterStep(segments, step % stride == 0 || step == plan.steps);
-  }
 
-  void runStages(int worker, double time) {
-    const WorkerBlock& block = blocks[worker];
-    endRelations(block.pipes);
-    if (pool) pool->barrier();
-    solveNodes(block, time);
-    if (pool) pool->barrier();
-    advanceSegments(block.pipes);
-  }
-  // With threads, the three serial passes are independent readers of the new state (each writes only
-  // its own results), so they run side by side, each unchanged and whole on one worker: the mass
-  // balance on the last worker, check and recording on the first (the check's failure is rethrown
-  // by the caller).
-  double stageTime = 0.0;               // s, the new time level, for the workers of the running step
-  std::exception_ptr stageFailure;      // a NumericalFailure of the running step's check
-  static void runStepOnWorker(void* context, int worker) noexcept {
-    Impl& impl = *static_cast<Impl*>(context);
-    impl.runStages(worker, impl.stageTime);
-    impl.pool->barrier();
-    if (worker == impl.workers() - 1) impl.balanceMass();
-    if (worker != 0) return;
-    try {
-      impl.checkAndRecord(impl.stageTime);
-    } catch (...) {
-      impl.stageFailure = std::current_exception();
-    }
-  }
-
+  // One step on one thread, the stages in the order of the file's header.
   void advanceOneStep() {
     ++step;
     const double time = step * plan.dt;
-    if (!pool) {
-      runStages(0, time);
-      checkAndRecord(time);
-      balanceMass();
-      return;
+    const WorkerBlock& all = blocks.front();
+    solveNodes(all, time);
+    advancePipes(all.pipes, step);
+    checkAndRecord(time);
+    massBalance->afterStep(balanceEvaluatedAt(step));
+  }
+
+  // Steps up to `lastStep` on the pool, every worker looping over the steps of one task, three
+  // barriers a step: node solves | pipe stage | serial passes | next step. The serial passes are
+  // independent readers of the new state, each writing only its own results, so they run side by
+  // side, each unchanged and whole on one worker: the mass balance's sums on the last worker, check,
+  // recording and progress on the first (the caller's thread), which also decides whether to go on.
+  // A failure of the check is rethrown on the caller's thread.
+  struct ThreadedRun {
+    long lastStep = 0;
+    const std::function<void(long, long)>* progress = nullptr;
+    long reportEvery = 1;
+    bool stop = false;              // written by worker 0 before a barrier, read by all after it
+    std::exception_ptr failure;
+  };
+  ThreadedRun threadedRun;
+
+  void runSteps(int worker) {
+    const WorkerBlock& block = blocks[worker];
+    ThreadedRun& run = threadedRun;
+    const bool sumsMass = worker == workers() - 1;
+    long newStep = step;  // each worker's own count: worker 0 writes `step` only after two barriers
+    for (;;) {
+      ++newStep;
+      const double time = newStep * plan.dt;
+      solveNodes(block, time);
+      pool->barrier();
+      advancePipes(block.pipes, newStep);
+      pool->barrier();
+      if (sumsMass) massBalance->afterStep(balanceEvaluatedAt(newStep));
+      if (worker == 0) {
+        step = newStep;
+        try {
+          checkAndRecord(time);
+          if (*run.progress && step % run.reportEvery == 0) (*run.progress)(step, plan.steps);
+        } catch (...) {
+          run.failure = std::current_exception();
+        }
+        run.stop = run.failure || step >= run.lastStep;
+      }
+      pool->barrier();
+      if (run.stop) return;
     }
-    stageTime = time;
-    pool->run(&runStepOnWorker, this);
-    if (stageFailure) std::rethrow_exception(std::exchange(stageFailure, nullptr));
+  }
+  static void runStepsOnWorker(void* context, int worker) noexcept { static_cast<Impl*>(context)->runSteps(worker); }
+
+  void advanceThreaded(long lastStep, const std::function<void(long, long)>& progress, long reportEvery) {
+    if (step >= lastStep) return;
+    threadedRun = {lastStep, &progress, reportEvery, false, nullptr};
+    pool->run(&runStepsOnWorker, this);
+    if (threadedRun.failure) std::rethrow_exception(std::exchange(threadedRun.failure, nullptr));
   }
 
   // Failure detection (issue #7). A diverging scheme grows geometrically, so a bound far above any
@@ -442,15 +474,25 @@ void Simulation::run(const std::function<void(long, long)>& progress) {
   const auto begin = std::chrono::steady_clock::now();
   const long steps = impl_->plan.steps;
   const long reportEvery = std::max(1L, steps / 200);
-  while (impl_->step < steps) {
-    impl_->advanceOneStep();
-    if (progress && impl_->step % reportEvery == 0) progress(impl_->step, steps);
+  if (impl_->pool) {
+    impl_->advanceThreaded(steps, progress, reportEvery);
+  } else {
+    while (impl_->step < steps) {
+      impl_->advanceOneStep();
+      if (progress && impl_->step % reportEvery == 0) progress(impl_->step, steps);
+    }
   }
   if (progress) progress(steps, steps);
   impl_->wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
 }
 
-void Simulation::step() { impl_->advanceOneStep(); }
+void Simulation::step() {
+  if (impl_->pool) {
+    impl_->advanceThreaded(impl_->step + 1, {}, 1);
+  } else {
+    impl_->advanceOneStep();
+  }
+}
 void Simulation::setThreads(int threads) { impl_->useThreads(threads); }
 int Simulation::threads() const { return impl_->workers(); }
 const NetworkDefinition& Simulation::network() const { return impl_->network; }

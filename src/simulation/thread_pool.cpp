@@ -8,9 +8,10 @@
 namespace surge {
 namespace {
 
-// About 20 µs of polling on a 2 GHz core (a pause is ~40 cycles on Zen 2): longer than the imbalance
-// between the blocks of a stage, shorter than a scheduler time slice. Measured on the 10 000-pipe
-// grid (docs/performance.md §Threads).
+// A few µs to a few tens of µs of polling, depending on the core's pause latency: about the
+// imbalance between the blocks of a stage. Longer spinning measured worse on the shared 2-core
+// machine (docs/performance.md §Threads): a spinning worker takes the core from the one it waits for
+// whenever other processes oversubscribe the cores.
 constexpr int kSpinsBeforeSleeping = 1000;
 
 inline void relax() {
