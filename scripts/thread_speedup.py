@@ -22,15 +22,9 @@ import tempfile
 import h5py
 import numpy as np
 
+from scaling_study import generate
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-
-
-def generate(directory, rows, columns, dx, duration):
-    path = os.path.join(directory, f"grid_{rows}x{columns}.yaml")
-    subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "generate_grid_network.py"), "--rows", str(rows),
-                    "--columns", str(columns), "--demand-scale", f"{100.0 / (rows * columns):.3g}", "--dx", str(dx),
-                    "--duration", str(duration), "--out", path], check=True, stdout=subprocess.DEVNULL)
-    return path
 
 
 def timed_run(surge, network, out, threads):
