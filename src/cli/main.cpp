@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
                   "Threads for the stages over pipes and nodes (0: one per hardware thread); results are "
                   "bitwise the same for any count")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0, 1024))
       ->type_name("N");
   run->add_flag("--quiet,-q", quiet, "No progress bar and no summary on the terminal");
   run->footer(
