@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
+#include <unordered_map>
+#include <utility>
 
 #include "node/dead_end.hpp"
 #include "node/emitter_junction.hpp"
@@ -23,6 +27,8 @@
 #include "simulation/mass_balance.hpp"
 #include "simulation/recorder.hpp"
 #include "simulation/state_scan.hpp"
+#include "simulation/thread_pool.hpp"
+#include "simulation/work_partition.hpp"
 #include "surge/friction.hpp"
 #include "surge/valve_maneuver.hpp"
 
@@ -55,8 +61,18 @@ struct Simulation::Impl {
   };
   std::vector<HeadTable> headTables;
   std::vector<double> nodeHead;
+  // Node index by name, for set-up: NetworkDefinition::findNode is a linear search, and once per pipe
+  // end it made the set-up of a 10 000-pipe network quadratic.
+  std::unordered_map<std::string, int> nodeIndexByName;
   std::unique_ptr<Recorder> recorder;
   std::unique_ptr<MassBalance> massBalance;
+  // Threads (docs/performance.md §Threads): what each worker computes in the parallel stages of a
+  // step. One block holding everything when the run is serial; no pool then.
+  struct WorkerBlock {
+    IndexRange pipes, reservoirs, junctions, emitterJunctions, deadEnds, valves, inlineValves;
+  };
+  std::vector<WorkerBlock> blocks;
+  std::unique_ptr<ThreadPool> pool;
   long step = 0;
   double wallSeconds = 0.0;
   double headBound = 0.0;  // m, runaway bound of checkFinite
@@ -64,8 +80,10 @@ struct Simulation::Impl {
   explicit Impl(NetworkDefinition definition) : network(std::move(definition)) {
     plan = planTimeSteps(network);
     steady = solveSteadyState(network);
+    for (std::size_t n = 0; n < network.nodes.size(); ++n) nodeIndexByName.emplace(network.nodes[n].name, static_cast<int>(n));
     buildSegments();
     buildNodes();
+    partitionWork(1);
     nodeHead = steady.nodeHead;
     headBound = runawayHeadBound();
     recorder = std::make_unique<Recorder>(network, plan);
@@ -76,6 +94,10 @@ struct Simulation::Impl {
     }
     massBalance = std::make_unique<MassBalance>(std::move(storage), segments, plan.dt);
     recorder->record(0, 0.0, nodeHead, segments);
+    for (std::size_t p = 0; p < segments.size(); ++p) {  // the first step's; each step forms the next's
+      relations[2 * p] = segments[p]->startRelation();
+      relations[2 * p + 1] = segments[p]->endRelation();
+    }
   }
 
   // Seed §6 ("the first seven time steps after commencing the valve maneuver, two steps before valve
@@ -287,35 +309,175 @@ struct Simulation::Impl {
     return valve;
   }
 
-  void advanceOneStep() {
-    const double time = (step + 1) * plan.dt;
-    for (const HeadTable& table : headTables) reservoirs[table.reservoir].head = interpolateTable(*table.points, time);
-    for (std::size_t p = 0; p < segments.size(); ++p) {
-      relations[2 * p] = segments[p]->startRelation();
-      relations[2 * p + 1] = segments[p]->endRelation();
+  // Splits pipes and nodes into one contiguous block per worker, balanced by work: a pipe costs its
+  // grid points plus a fixed per-pipe part (two relations, the virtual advance, the end updates;
+  // about as much as kPipeOverheadPoints interior points in the MOC kernel), a node its ends.
+  static constexpr double kPipeOverheadPoints = 8.0;
+  void partitionWork(int workers) {
+    // The pipe stage walks the windows along its pipes; stable, so one pipe's keep their order.
+    std::stable_sort(presmoothing.begin(), presmoothing.end(),
+                     [](const PresmoothingWindow& a, const PresmoothingWindow& b) { return a.pipe < b.pipe; });
+    std::vector<double> pipeWork;
+    for (const auto& segment : segments) pipeWork.push_back(segment->points() + kPipeOverheadPoints);
+    auto byEnds = [](const auto& nodes) {
+      std::vector<double> work;
+      for (const auto& node : nodes) work.push_back(1.0 + endsOf(node));
+      return work;
+    };
+    const std::vector<IndexRange> pipes = contiguousBlocks(pipeWork, workers);
+    const std::vector<IndexRange> reservoirBlocks = contiguousBlocks(byEnds(reservoirs), workers);
+    const std::vector<IndexRange> junctionBlocks = contiguousBlocks(byEnds(junctions), workers);
+    const std::vector<IndexRange> emitterBlocks = contiguousBlocks(byEnds(emitterJunctions), workers);
+    const std::vector<IndexRange> deadEndBlocks = contiguousBlocks(byEnds(deadEnds), workers);
+    const std::vector<IndexRange> valveBlocks = contiguousBlocks(byEnds(valves), workers);
+    const std::vector<IndexRange> inlineValveBlocks = contiguousBlocks(byEnds(inlineValves), workers);
+    blocks.clear();
+    for (int w = 0; w < workers; ++w) {
+      blocks.push_back({pipes[w], reservoirBlocks[w], junctionBlocks[w], emitterBlocks[w], deadEndBlocks[w], valveBlocks[w],
+                        inlineValveBlocks[w]});
     }
+  }
+  static int endsOf(const ReservoirNode& node) { return node.endCount; }
+  static int endsOf(const JunctionNode& node) { return node.endCount; }
+  static int endsOf(const DeadEndNode&) { return 1; }
+  static int endsOf(const EndValveNode&) { return 1; }
+  static int endsOf(const EmitterJunctionNode& node) { return node.endCount; }
+  static int endsOf(const InlineValveNode&) { return 2; }
+
+  // `threads` workers (0: every hardware thread), at most one per pipe.
+  void useThreads(int threads) {
+    if (threads <= 0) threads = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+    const int workers = std::max(1, std::min<int>(threads, static_cast<int>(segments.size())));
+    pool.reset();
+    if (workers > 1) pool = std::make_unique<ThreadPool>(workers);
+    partitionWork(workers);
+  }
+  int workers() const { return static_cast<int>(blocks.size()); }
+
+  // The parallel stages of a step on one worker's block. Each pipe and node is computed by the same
+  // code whatever the block, and every stage only writes what its own pipes or nodes own (their
+  // relations, end states, node heads, segment state, mass-balance entries), so results do not
+  // depend on the thread count.
+  void solveNodes(const WorkerBlock& block, double time) {
     const int* ends = nodeEnds.data();
-    for (const ReservoirNode& node : reservoirs) nodeHead[node.node] = solveReservoir(node, ends, relations.data(), endStates.data());
-    for (const JunctionNode& node : junctions) nodeHead[node.node] = solveJunction(node, ends, relations.data(), endStates.data());
-    for (const EmitterJunctionNode& node : emitterJunctions) {
-      nodeHead[node.node] = solveEmitterJunction(node, ends, relations.data(), endStates.data());
+    EndRelation* r = relations.data();
+    EndState* states = endStates.data();
+    // A reservoir with a head table: its head at the new level, set by the worker that owns it.
+    for (const HeadTable& table : headTables) {
+      const int k = static_cast<int>(table.reservoir);
+      if (k >= block.reservoirs.begin && k < block.reservoirs.end) reservoirs[k].head = interpolateTable(*table.points, time);
     }
-    for (const DeadEndNode& node : deadEnds) nodeHead[node.node] = solveDeadEnd(node, relations.data(), endStates.data());
-    for (const EndValveNode& node : valves) {
-      nodeHead[node.node] = solveEndValve(node, valveOpening(*node.maneuver, time), relations.data(), endStates.data());
+    for (int k = block.reservoirs.begin; k < block.reservoirs.end; ++k) {
+      nodeHead[reservoirs[k].node] = solveReservoir(reservoirs[k], ends, r, states);
     }
-    for (const InlineValveNode& node : inlineValves) {
-      nodeHead[node.node] = solveInlineValve(node, valveOpening(*node.maneuver, time), relations.data(), endStates.data());
+    for (int k = block.junctions.begin; k < block.junctions.end; ++k) {
+      nodeHead[junctions[k].node] = solveJunction(junctions[k], ends, r, states);
     }
-    for (std::size_t p = 0; p < segments.size(); ++p) segments[p]->advance(endStates[2 * p], endStates[2 * p + 1]);
-    for (const PresmoothingWindow& window : presmoothing) {
-      if (step + 1 >= window.firstStep && step + 1 <= window.lastStep) segments[window.pipe]->smoothFlow();
+    for (int k = block.emitterJunctions.begin; k < block.emitterJunctions.end; ++k) {
+      nodeHead[emitterJunctions[k].node] = solveEmitterJunction(emitterJunctions[k], ends, r, states);
     }
-    ++step;
+    for (int k = block.deadEnds.begin; k < block.deadEnds.end; ++k) {
+      nodeHead[deadEnds[k].node] = solveDeadEnd(deadEnds[k], r, states);
+    }
+    for (int k = block.valves.begin; k < block.valves.end; ++k) {
+      const EndValveNode& node = valves[k];
+      nodeHead[node.node] = solveEndValve(node, valveOpening(*node.maneuver, time), r, states);
+    }
+    for (int k = block.inlineValves.begin; k < block.inlineValves.end; ++k) {
+      const InlineValveNode& node = inlineValves[k];
+      nodeHead[node.node] = solveInlineValve(node, valveOpening(*node.maneuver, time), r, states);
+    }
+  }
+  // The mass balance compares stored volumes at the sampled steps and the last one.
+  bool balanceEvaluatedAt(long newStep) const {
+    return newStep % recorder->sampleStride() == 0 || newStep == plan.steps;
+  }
+  // The pipe stage, in one pass per pipe while its data is in cache: advance the interior, apply the
+  // pipe's pre-smoothing windows (in their listed order), measure it for the mass balance, and form
+  // its end relations for the next step's node solves (they depend only on its new state).
+  // `newStep` is the new time level; `presmoothing` is ordered by pipe (partitionWork).
+  void advancePipes(IndexRange pipes, long newStep) {
+    const bool evaluate = balanceEvaluatedAt(newStep);
+    auto window = std::lower_bound(presmoothing.begin(), presmoothing.end(), pipes.begin,
+                                   [](const PresmoothingWindow& w, int pipe) { return w.pipe < pipe; });
+    for (int p = pipes.begin; p < pipes.end; ++p) {
+      PipeSegment& segment = *segments[p];
+      segment.advance(endStates[2 * p], endStates[2 * p + 1]);
+      for (; window != presmoothing.end() && window->pipe == p; ++window) {
+        if (newStep >= window->firstStep && newStep <= window->lastStep) segment.smoothFlow();
+      }
+      massBalance->measurePipe(p, segment, evaluate);
+      relations[2 * p] = segment.startRelation();
+      relations[2 * p + 1] = segment.endRelation();
+    }
+  }
+  // After the step, passes that read every pipe or node in a fixed order: the failure check and the
+  // recording (skipped when the check fails, as the run stops there), and the mass balance's sums.
+  void checkAndRecord(double time) {
     checkFinite(time);
     recorder->record(step, time, nodeHead, segments);
-    const long stride = recorder->sampleStride();
-    massBalance->afterStep(segments, step % stride == 0 || step == plan.steps);
+  }
+
+  // One step on one thread, the stages in the order of the file's header.
+  void advanceOneStep() {
+    ++step;
+    const double time = step * plan.dt;
+    const WorkerBlock& all = blocks.front();
+    solveNodes(all, time);
+    advancePipes(all.pipes, step);
+    checkAndRecord(time);
+    massBalance->afterStep(balanceEvaluatedAt(step));
+  }
+
+  // Steps up to `lastStep` on the pool, every worker looping over the steps of one task, three
+  // barriers a step: node solves | pipe stage | serial passes | next step. The serial passes are
+  // independent readers of the new state, each writing only its own results, so they run side by
+  // side, each unchanged and whole on one worker: the mass balance's sums on the last worker, check,
+  // recording and progress on the first (the caller's thread), which also decides whether to go on.
+  // A failure of the check is rethrown on the caller's thread.
+  struct ThreadedRun {
+    long lastStep = 0;
+    const std::function<void(long, long)>* progress = nullptr;
+    long reportEvery = 1;
+    bool stop = false;              // written by worker 0 before a barrier, read by all after it
+    std::exception_ptr failure;
+  };
+  ThreadedRun threadedRun;
+
+  void runSteps(int worker) {
+    const WorkerBlock& block = blocks[worker];
+    ThreadedRun& run = threadedRun;
+    const bool sumsMass = worker == workers() - 1;
+    long newStep = step;  // each worker's own count: worker 0 writes `step` only after two barriers
+    for (;;) {
+      ++newStep;
+      const double time = newStep * plan.dt;
+      solveNodes(block, time);
+      pool->barrier();
+      advancePipes(block.pipes, newStep);
+      pool->barrier();
+      if (sumsMass) massBalance->afterStep(balanceEvaluatedAt(newStep));
+      if (worker == 0) {
+        step = newStep;
+        try {
+          checkAndRecord(time);
+          if (*run.progress && step % run.reportEvery == 0) (*run.progress)(step, plan.steps);
+        } catch (...) {
+          run.failure = std::current_exception();
+        }
+        run.stop = run.failure || step >= run.lastStep;
+      }
+      pool->barrier();
+      if (run.stop) return;
+    }
+  }
+  static void runStepsOnWorker(void* context, int worker) noexcept { static_cast<Impl*>(context)->runSteps(worker); }
+
+  void advanceThreaded(long lastStep, const std::function<void(long, long)>& progress, long reportEvery) {
+    if (step >= lastStep) return;
+    threadedRun = {lastStep, &progress, reportEvery, false, nullptr};
+    pool->run(&runStepsOnWorker, this);
+    if (threadedRun.failure) std::rethrow_exception(std::exchange(threadedRun.failure, nullptr));
   }
 
   // Failure detection (issue #7). A diverging scheme grows geometrically, so a bound far above any
@@ -427,15 +589,27 @@ void Simulation::run(const std::function<void(long, long)>& progress) {
   const auto begin = std::chrono::steady_clock::now();
   const long steps = impl_->plan.steps;
   const long reportEvery = std::max(1L, steps / 200);
-  while (impl_->step < steps) {
-    impl_->advanceOneStep();
-    if (progress && impl_->step % reportEvery == 0) progress(impl_->step, steps);
+  if (impl_->pool) {
+    impl_->advanceThreaded(steps, progress, reportEvery);
+  } else {
+    while (impl_->step < steps) {
+      impl_->advanceOneStep();
+      if (progress && impl_->step % reportEvery == 0) progress(impl_->step, steps);
+    }
   }
   if (progress) progress(steps, steps);
   impl_->wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
 }
 
-void Simulation::step() { impl_->advanceOneStep(); }
+void Simulation::step() {
+  if (impl_->pool) {
+    impl_->advanceThreaded(impl_->step + 1, {}, 1);
+  } else {
+    impl_->advanceOneStep();
+  }
+}
+void Simulation::setThreads(int threads) { impl_->useThreads(threads); }
+int Simulation::threads() const { return impl_->workers(); }
 const NetworkDefinition& Simulation::network() const { return impl_->network; }
 const TimeStepPlan& Simulation::plan() const { return impl_->plan; }
 const SteadyState& Simulation::steadyState() const { return impl_->steady; }
