@@ -45,9 +45,11 @@ void sphStep(benchmark::State& state, SphIntegrator integrator, bool friction) {
 void BM_SphSymplecticEulerFrictionless(benchmark::State& state) { sphStep(state, SphIntegrator::symplectic_euler, false); }
 void BM_SphSymplecticEulerSteadyFriction(benchmark::State& state) { sphStep(state, SphIntegrator::symplectic_euler, true); }
 void BM_SphSspRk3Frictionless(benchmark::State& state) { sphStep(state, SphIntegrator::ssp_rk3, false); }
+void BM_SphForwardEulerFrictionless(benchmark::State& state) { sphStep(state, SphIntegrator::forward_euler, false); }
 BENCHMARK(BM_SphSymplecticEulerFrictionless)->Arg(761)->Arg(10000);
 BENCHMARK(BM_SphSymplecticEulerSteadyFriction)->Arg(761)->Arg(10000);
 BENCHMARK(BM_SphSspRk3Frictionless)->Arg(761)->Arg(10000);
+BENCHMARK(BM_SphForwardEulerFrictionless)->Arg(761)->Arg(10000);
 
 // Every friction model on an SPH pipe of the seed's rig (symplectic Euler, Δx = 0.02 m), built as the
 // simulation builds it, with ends alternating between two states so that the flow keeps changing.

@@ -35,3 +35,10 @@ target_link_libraries(surge_yaml_cpp INTERFACE ${SURGE_YAML_CPP_ARCHIVE})
 # With HDF5_USE_STATIC_LIBRARIES the hdf5:: targets name libhdf5_cpp.a and libhdf5.a.
 target_link_libraries(surge_hdf5 INTERFACE hdf5::hdf5_cpp hdf5::hdf5 ${SURGE_SZIP_ARCHIVE} ${SURGE_AEC_ARCHIVE}
                       ${SURGE_ZLIB_ARCHIVE} ${CMAKE_DL_LIBS} m)
+
+# FindHDF5 keeps the libraries of an earlier configure in the cache: a build directory first
+# configured with the option off still links the shared HDF5. Say so instead of linking silently.
+if(HDF5_C_LIBRARY_hdf5 AND NOT HDF5_C_LIBRARY_hdf5 MATCHES "\\.a$")
+  message(WARNING "SURGE_STATIC_DEPENDENCIES is on but the cache names the shared ${HDF5_C_LIBRARY_hdf5}: "
+                  "configure a fresh build directory (or delete CMakeCache.txt) to link HDF5 statically")
+endif()

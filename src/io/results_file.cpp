@@ -32,17 +32,22 @@ void writeFixedSeries(H5::Group& group, const std::string& name, const std::vect
 
 // A time series of scalars (columns = 0) or of rows of `columns` values, written block by block
 // into a dataset of the planned number of rows. Contiguous, as a file written after the run: each
-// block is one hyperslab write straight to its place in the file, the library holds no data between
-// blocks, and the per-dataset metadata is the smallest HDF5 has (a chunked, extendible dataset costs
-// about 20 KB of memory per open dataset and its chunk index; docs/performance.md).
+// block is one hyperslab write straight to its place in the file and the library holds no data
+// between blocks (a chunked, extendible dataset costs about 20 KB of memory per open dataset and its
+// chunk index; docs/performance.md). The dataset is closed between blocks and reopened by its
+// address: an open dataset holds about 12 KB of HDF5 state, 550 MB for the 46 000 series of a
+// 10 000-pipe network, while a reopen by address costs a few microseconds per block.
 class AppendableDataset {
  public:
-  AppendableDataset(H5::Group& group, const std::string& name, const std::string& units, hsize_t plannedRows,
+  AppendableDataset(hid_t file, H5::Group& group, const std::string& name, const std::string& units, hsize_t plannedRows,
                     hsize_t columns = 0)
-      : plannedRows_(plannedRows), columns_(columns) {
+      : file_(file), plannedRows_(plannedRows), columns_(columns) {
     const hsize_t dims[2] = {plannedRows, columns};
-    dataset_ = group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(columns ? 2 : 1, dims));
-    writeStringAttribute(dataset_, "units", units);
+    H5::DataSet dataset = group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(columns ? 2 : 1, dims));
+    writeStringAttribute(dataset, "units", units);
+    H5O_info_t info;
+    if (H5Oget_info2(dataset.getId(), &info, H5O_INFO_BASIC) < 0) throw H5::DataSetIException("create", "no object address");
+    address_ = info.addr;
   }
 
   void append(const double* values, hsize_t rows) {
@@ -50,16 +55,23 @@ class AppendableDataset {
       throw H5::DataSetIException("append", "more rows than the planned run records (" + std::to_string(plannedRows_) + ")");
     }
     const hsize_t offset[2] = {rows_, 0}, count[2] = {rows, columns_};
-    H5::DataSpace file = dataset_.getSpace();
-    file.selectHyperslab(H5S_SELECT_SET, count, offset);
-    const H5::DataSpace memory(columns_ ? 2 : 1, count);
-    dataset_.write(values, H5::PredType::NATIVE_DOUBLE, memory, file);
+    const hid_t dataset = H5Oopen_by_addr(file_, address_);
+    const hid_t fileSpace = dataset < 0 ? -1 : H5Dget_space(dataset);
+    const hid_t memorySpace = H5Screate_simple(columns_ ? 2 : 1, count, nullptr);
+    const bool written = fileSpace >= 0 && memorySpace >= 0 &&
+                         H5Sselect_hyperslab(fileSpace, H5S_SELECT_SET, offset, nullptr, count, nullptr) >= 0 &&
+                         H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memorySpace, fileSpace, H5P_DEFAULT, values) >= 0;
+    if (memorySpace >= 0) H5Sclose(memorySpace);
+    if (fileSpace >= 0) H5Sclose(fileSpace);
+    if (dataset >= 0) H5Dclose(dataset);
+    if (!written) throw H5::DataSetIException("append", "cannot write a block of " + std::to_string(rows) + " rows");
     rows_ += rows;
   }
   bool complete() const { return rows_ == plannedRows_; }
 
  private:
-  H5::DataSet dataset_;
+  hid_t file_;
+  haddr_t address_ = 0;
   hsize_t rows_ = 0, plannedRows_ = 0, columns_ = 0;
 };
 
@@ -83,7 +95,19 @@ ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path, 
   const hsize_t sampleRows = samples;
   H5::Exception::dontPrint();
   H5::H5File& file = datasets_->file;
-  file = H5::H5File(path, H5F_ACC_TRUNC);
+  // A small metadata cache: the file's metadata is written once (the datasets are created up front
+  // and each block only writes data), so HDF5's default adaptive cache of up to 32 MB, which grows
+  // with the tens of thousands of object headers of a large network, buys nothing.
+  H5::FileAccPropList access;
+  H5AC_cache_config_t cache;
+  cache.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  H5Pget_mdc_config(access.getId(), &cache);
+  cache.set_initial_size = true;
+  cache.initial_size = std::size_t{1} << 20;
+  cache.min_size = std::size_t{1} << 20;
+  cache.max_size = std::size_t{4} << 20;
+  H5Pset_mdc_config(access.getId(), &cache);
+  file = H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
   std::vector<AppendableDataset>& series = datasets_->series;
   H5::Group root = file.openGroup("/");
   writeStringAttribute(root, "surge_version", SURGE_VERSION);
@@ -92,13 +116,13 @@ ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path, 
   writeStringAttribute(root, "network_yaml", network.sourceText);
   writeNumberAttribute(root, "time_step", simulation.plan().dt);
   writeStringAttribute(root, "units_note", "SI units throughout; each dataset has a `units` attribute");
-  series.emplace_back(root, "time", "s", sampleRows);
+  series.emplace_back(file.getId(), root, "time", "s", sampleRows);
 
   H5::Group nodes = file.createGroup("/nodes");
   for (const NodeDefinition& node : network.nodes) {
     H5::Group group = nodes.createGroup(node.name);
     writeStringAttribute(group, "type", nodeKindName(node.kind));
-    series.emplace_back(group, "head", "m", sampleRows);
+    series.emplace_back(file.getId(), group, "head", "m", sampleRows);
   }
   H5::Group pipes = file.createGroup("/pipes");
   for (const PipeDefinition& pipe : network.pipes) {
@@ -108,10 +132,10 @@ ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path, 
     writeStringAttribute(group, "end_node", pipe.endNode);
     writeStringAttribute(group, "solver", solverName(network.solverOf(pipe)));
     writeStringAttribute(group, "friction", frictionName(network.frictionOf(pipe).model));
-    series.emplace_back(group, "flow_start", "m^3/s", sampleRows);
-    series.emplace_back(group, "flow_end", "m^3/s", sampleRows);
-    series.emplace_back(group, "head_start", "m", sampleRows);
-    series.emplace_back(group, "head_end", "m", sampleRows);
+    series.emplace_back(file.getId(), group, "flow_start", "m^3/s", sampleRows);
+    series.emplace_back(file.getId(), group, "flow_end", "m^3/s", sampleRows);
+    series.emplace_back(file.getId(), group, "head_start", "m", sampleRows);
+    series.emplace_back(file.getId(), group, "head_end", "m", sampleRows);
   }
   if (!recording.probes.empty()) {
     H5::Group probes = file.createGroup("/probes");
@@ -119,24 +143,24 @@ ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path, 
       H5::Group group = probes.createGroup(probe.name);
       writeStringAttribute(group, "pipe", network.pipes[probe.pipe].name);
       writeNumberAttribute(group, "x", probe.position);
-      series.emplace_back(group, "head", "m", sampleRows);
-      series.emplace_back(group, "flow", "m^3/s", sampleRows);
+      series.emplace_back(file.getId(), group, "head", "m", sampleRows);
+      series.emplace_back(file.getId(), group, "flow", "m^3/s", sampleRows);
     }
   }
   // An inline valve's `head` is its upstream side; the downstream side and the flow through it.
   for (const Recording::InlineValve& valve : recording.inlineValves) {
     H5::Group group = nodes.openGroup(network.nodes[valve.node].name);
     writeStringAttribute(group, "head_side", "upstream (pipe '" + network.pipes[valve.upstreamPipe].name + "')");
-    series.emplace_back(group, "head_downstream", "m", sampleRows);
-    series.emplace_back(group, "flow", "m^3/s", sampleRows);
+    series.emplace_back(file.getId(), group, "head_downstream", "m", sampleRows);
+    series.emplace_back(file.getId(), group, "flow", "m^3/s", sampleRows);
   }
   for (const Recording::Profile& profile : recording.profiles) {
     H5::Group group = file.createGroup("/pipes/" + network.pipes[profile.pipe].name + "/profile");
     writeFixedSeries(group, "x", profile.position, "m");
     const hsize_t points = profile.position.size();
-    datasets_->profiles.push_back({AppendableDataset(group, "time", "s", profileRows),
-                                   AppendableDataset(group, "head", "m", profileRows, points),
-                                   AppendableDataset(group, "flow", "m^3/s", profileRows, points)});
+    datasets_->profiles.push_back({AppendableDataset(file.getId(), group, "time", "s", profileRows),
+                                   AppendableDataset(file.getId(), group, "head", "m", profileRows, points),
+                                   AppendableDataset(file.getId(), group, "flow", "m^3/s", profileRows, points)});
   }
 }
 
