@@ -26,6 +26,8 @@ void sphStep(benchmark::State& state, SphIntegrator integrator, bool friction) {
   parameters.gravity = gravity;
   parameters.impedance = waveSpeed / (gravity * area);
   parameters.settings.integrator = integrator;
+  // Forward Euler is unstable near Courant 1 (docs/sph.md); its cost is still measured, as the seed ran it.
+  parameters.settings.force = integrator == SphIntegrator::forward_euler;
   if (friction) {
     parameters.steadyFriction.kind = SteadyFrictionKind::frozen;
     parameters.steadyFriction.frozen.quadratic = 1.0e5;

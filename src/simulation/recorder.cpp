@@ -20,7 +20,11 @@ static long strideFor(std::optional<double> interval, double dt) {
 // that all buffers of one kind together stay within kBufferBudgetBytes on a large network.
 constexpr std::size_t kMaxRowsPerBlock = 1024;
 constexpr std::size_t kTargetDatasetBlockBytes = std::size_t{1} << 20;
-constexpr std::size_t kBufferBudgetBytes = std::size_t{32} << 20;
+// 256 MiB: every block costs one write per dataset (about 30 µs each in HDF5 however few its rows),
+// and a large network has one dataset per node and pipe end (46 000 for 10 226 pipes), so a budget
+// that splits its run into many short blocks costs seconds (measured: 32 MiB, 91-row blocks, took
+// the 10 s run of that network's stepping loop from 0.6 s to 5.4 s); 256 MiB writes it in one block.
+constexpr std::size_t kBufferBudgetBytes = std::size_t{256} << 20;
 
 static std::size_t rowsPerBlock(std::size_t bytesPerRowOfOneDataset, std::size_t bytesPerRowOfAll, std::size_t plannedRows) {
   const std::size_t rows = std::min({kTargetDatasetBlockBytes / bytesPerRowOfOneDataset, kBufferBudgetBytes / bytesPerRowOfAll,
@@ -163,7 +167,12 @@ void Recorder::record(long step, double time, const std::vector<double>& nodeHea
     updateEnvelope(static_cast<int>(heads.size()), heads.data(), envelope.headMax.data(), envelope.headMin.data());
   }
   const bool last = step == lastStep_;
+  finished_ = finished_ || last;
+  // A full block is handed on when the next row needs its space, so the last block, full or not,
+  // goes by recording() or flush() after the run: a run's stepping time (wall_seconds) does not
+  // include writing it, and a run that fits one block (most do) writes its file after the stepping.
   if (!r.profiles.empty() && (step % r.profiles.front().stride == 0 || last)) {
+    if (profileRows_ == r.profileRowsPerBlock) flushProfiles();
     for (std::size_t k = 0; k < r.profiles.size(); ++k) {
       const PipeSegment& segment = *segments[r.profiles[k].pipe];
       ProfileBuffer& buffer = profileBuffers_[k];
@@ -172,10 +181,11 @@ void Recorder::record(long step, double time, const std::vector<double>& nodeHea
       std::memcpy(buffer.head.data() + profileRows_ * points, segment.heads().data(), points * sizeof(double));
       std::memcpy(buffer.flow.data() + profileRows_ * points, segment.flows().data(), points * sizeof(double));
     }
-    if (++profileRows_ == r.profileRowsPerBlock || last) flushProfiles();
+    ++profileRows_;
   }
   if (step % r.sampleStride != 0 && !last) return;
   const std::size_t capacity = r.sampleRowsPerBlock;
+  if (sampleRows_ == capacity) flushSamples();
   double* row = samples_.data() + sampleRows_;
   row[0] = time;
   row += capacity;
@@ -196,7 +206,7 @@ void Recorder::record(long step, double time, const std::vector<double>& nodeHea
     row[SampleBlock::valveFlow * capacity] = flowOf(valve, segments);
     row += 2 * capacity;
   }
-  if (++sampleRows_ == capacity || last) flushSamples();
+  ++sampleRows_;
 }
 
 void Recorder::flushSamples() {
@@ -277,7 +287,9 @@ void Recorder::takeBackFromMemory() {
 }
 
 const Recording& Recorder::recording() {
-  if (sink_ == &memory_) flush();
+  // A streaming sink gets the rows by blocks during the run and the last one once the run is over
+  // (before that, reading the layout must not hand it rows: the file may not exist yet).
+  if (sink_ == &memory_ || finished_) flush();
   return recording_;
 }
 

@@ -32,7 +32,8 @@ class Recorder {
  public:
   Recorder(const NetworkDefinition& network, const TimeStepPlan& plan);
   // Called after every step (and once for the initial state, step 0).
-  // The last step is always sampled, so series end at the end of the run; its block is handed on then.
+  // The last step is always sampled, so series end at the end of the run. Full blocks are handed on
+  // as they fill; the last, partial one by flush() or recording(), after the stepping.
   void record(long step, double time, const std::vector<double>& nodeHead,
               const std::vector<std::unique_ptr<PipeSegment>>& segments);
   // Hands the buffered rows on to the sink.
@@ -40,7 +41,8 @@ class Recorder {
   // Buffered rows go to `sink` from now on, with the rows memory received so far (at most one block;
   // logic_error otherwise, or when already streaming).
   void streamTo(RecordingSink& sink);
-  // In memory mode the buffered rows are handed on first, so the recording is complete.
+  // The buffered rows are handed on first (in memory mode at any time, to a streaming sink once the
+  // last step is recorded), so the recording, and a streamed file after the run, are complete.
   const Recording& recording();
   long sampleStride() const { return recording_.sampleStride; }
   std::size_t bufferedBytes() const;
@@ -54,6 +56,7 @@ class Recorder {
   std::size_t seriesCount_ = 0;
   std::vector<double> samples_;  // [series][sampleRowsPerBlock], SampleBlock's layout
   std::size_t sampleRows_ = 0;
+  bool finished_ = false;  // the last step has been recorded
   struct ProfileBuffer {
     std::vector<double> time, head, flow;  // [row], [row][point], [row][point]
   };
