@@ -11,12 +11,18 @@ echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), $(n
   --benchmark_filter='BM_MocInterior/.*/reaches:761|BM_MocConvolution10Terms/reaches:761|BM_Sph.*/761|BM_SphFriction|BM_Node|BM_ReferenceRunTest1|BM_ReferenceRunOutput'
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-times=()
-for run in 1 2 3 4 5; do
-  # user + system CPU seconds of the whole process, from bash's `times`-style TIMEFORMAT.
-  TIMEFORMAT='%U %S'
-  t=$( { time "$build/surge" run networks/martins2016_test1.yaml --out "$out/run$run" --quiet > /dev/null; } 2>&1 )
-  times+=("$(echo "$t" | awk '{printf "%.3f", $1 + $2}')")
-done
-sorted=$(printf '%s\n' "${times[@]}" | sort -n | tr '\n' ' ')
-echo "surge run networks/martins2016_test1.yaml (process CPU time, 5 runs, s): $sorted(median $(printf '%s\n' "${times[@]}" | sort -n | sed -n 3p))"
+# Process CPU seconds (user + system) of a command, 5 runs: prints them sorted and the median.
+processTimes() {
+  local label=$1
+  shift
+  local times=() t
+  for run in 1 2 3 4 5; do
+    TIMEFORMAT='%U %S'
+    t=$( { time "$@" > /dev/null; } 2>&1 )
+    times+=("$(echo "$t" | awk '{printf "%.3f", $1 + $2}')")
+  done
+  echo "$label (process CPU time, 5 runs, s): $(printf '%s\n' "${times[@]}" | sort -n | tr '\n' ' ')(median $(printf '%s\n' "${times[@]}" | sort -n | sed -n 3p))"
+}
+processTimes "surge run networks/martins2016_test1.yaml" "$build/surge" run networks/martins2016_test1.yaml --out "$out/run" --quiet
+# The yardstick of issue #8: the same case as a bare hand-written MOC loop (bench/bare_moc_loop.cpp).
+processTimes "bare MOC loop of the same case" "$build/bench/surge_bare_moc_loop" "$out/bare.csv"
