@@ -88,21 +88,8 @@ NetworkDefinition referenceRigWithProfile(double duration) {
   return network;
 }
 
-TEST(StreamedResults, SameFileAsWrittenFromTheInMemoryRecording) {
-  const fs::path directory = scratchDirectory("same");
-  const NetworkDefinition network = referenceRigWithProfile(0.5);
-  Simulation inMemory(network);
-  inMemory.run();
-  writeRunOutputs(inMemory, (directory / "memory").string());
-  Simulation streamed(network);
-  {
-    StreamedRunOutputs outputs(streamed, (directory / "streamed").string());
-    streamed.run();
-    outputs.commit();
-  }
-  const FileContents expected = readContents(directory / "memory" / "results.h5");
-  const FileContents actual = readContents(directory / "streamed" / "results.h5");
-  // The same datasets with the same shapes, units and values, bit for bit (the same deterministic run).
+// The same datasets with the same shapes, units and values, bit for bit (the same deterministic run).
+void expectSameContents(const FileContents& expected, const FileContents& actual) {
   ASSERT_EQ(expected.datasets.size(), actual.datasets.size());
   for (const auto& [name, dataset] : expected.datasets) {
     ASSERT_TRUE(actual.datasets.count(name)) << name;
@@ -113,6 +100,25 @@ TEST(StreamedResults, SameFileAsWrittenFromTheInMemoryRecording) {
     EXPECT_FALSE(dataset.units.empty()) << name;
   }
   EXPECT_EQ(expected.groupAttributes, actual.groupAttributes);
+}
+
+// Runs `network` in memory and streamed into directory/memory and directory/streamed.
+void writeBothWays(const NetworkDefinition& network, const fs::path& directory, Simulation& inMemory, Simulation& streamed) {
+  inMemory.run();
+  writeRunOutputs(inMemory, (directory / "memory").string());
+  StreamedRunOutputs outputs(streamed, (directory / "streamed").string());
+  streamed.run();
+  outputs.commit();
+}
+
+TEST(StreamedResults, SameFileAsWrittenFromTheInMemoryRecording) {
+  const fs::path directory = scratchDirectory("same");
+  const NetworkDefinition network = referenceRigWithProfile(0.5);
+  Simulation inMemory(network), streamed(network);
+  writeBothWays(network, directory, inMemory, streamed);
+  const FileContents expected = readContents(directory / "memory" / "results.h5");
+  const FileContents actual = readContents(directory / "streamed" / "results.h5");
+  expectSameContents(expected, actual);
   // And the values are those of the in-memory Recording, so neither file depends on how it was written.
   const Recording& recording = inMemory.recording();
   EXPECT_EQ(actual.datasets.at("time").values, recording.time);
@@ -131,6 +137,28 @@ TEST(StreamedResults, SameFileAsWrittenFromTheInMemoryRecording) {
   EXPECT_TRUE(streamed.recording().profiles[0].head.empty());
   EXPECT_EQ(streamed.recording().envelopes[0].headMax, recording.envelopes[0].headMax);
   EXPECT_FALSE(fs::exists(directory / "streamed" / ".results.h5.partial"));
+  fs::remove_all(directory);
+}
+
+// An inline valve adds two series to its node (head_downstream, flow) that travel in the same blocks.
+TEST(StreamedResults, InlineValveSeriesStreamLikeTheOthers) {
+  const fs::path directory = scratchDirectory("inline");
+  const NetworkDefinition network = loadNetworkFile(testing::sourcePath("networks/inline_valve.yaml"));
+  Simulation inMemory(network), streamed(network);
+  writeBothWays(network, directory, inMemory, streamed);
+  const FileContents actual = readContents(directory / "streamed" / "results.h5");
+  expectSameContents(readContents(directory / "memory" / "results.h5"), actual);
+  const Recording& recording = inMemory.recording();
+  ASSERT_EQ(recording.inlineValves.size(), 1U);
+  const std::string valve = network.nodes[recording.inlineValves[0].node].name;
+  EXPECT_EQ(actual.datasets.at("nodes/" + valve + "/head_downstream").values, recording.inlineValves[0].headDownstream);
+  EXPECT_EQ(actual.datasets.at("nodes/" + valve + "/flow").values, recording.inlineValves[0].flow);
+  EXPECT_EQ(actual.datasets.at("nodes/" + valve + "/flow").units, "m^3/s");
+  // And they are what they say: at t = 0 the steady state's downstream head and valve flow (the
+  // first row is the initial state, which the steady solve sets exactly).
+  const int node = recording.inlineValves[0].node;
+  EXPECT_EQ(actual.datasets.at("nodes/" + valve + "/head_downstream").values.front(), inMemory.steadyState().downstreamHead[node]);
+  EXPECT_DOUBLE_EQ(actual.datasets.at("nodes/" + valve + "/flow").values.front(), inMemory.steadyState().valveFlow[node]);
   fs::remove_all(directory);
 }
 
