@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "surge/end_relation.hpp"
+#include "node/junction.hpp"
 
 namespace surge {
 
@@ -23,23 +23,16 @@ struct EmitterJunctionNode {
 
 inline double solveEmitterJunction(const EmitterJunctionNode& junction, const int* ends, const EndRelation* relations,
                                    EndState* states) {
-  double weightedHead = 0.0, admittance = 0.0;
-  for (int k = 0; k < junction.endCount; ++k) {
-    const EndRelation& r = relations[ends[junction.firstEnd + k]];
-    weightedHead += r.C / r.B;
-    admittance += 1.0 / r.B;
-  }
-  const double pressure = (weightedHead - junction.demand) / admittance - junction.elevation;  // P, m
+  const EndRelationSums sums = sumEndRelations(ends, junction.firstEnd, junction.endCount, relations);
+  const double admittance = sums.admittance;
+  const double pressure = (sums.weightedHead - junction.demand) / admittance - junction.elevation;  // P, m
   double head = pressure + junction.elevation;
   if (pressure > 0.0) {
     const double ratio = junction.coefficient / admittance;  // k/S, m^0.5
     const double root = 2.0 * pressure / (ratio + std::sqrt(ratio * ratio + 4.0 * pressure));
     head = junction.elevation + root * root;
   }
-  for (int k = 0; k < junction.endCount; ++k) {
-    const int e = ends[junction.firstEnd + k];
-    states[e] = {head, (relations[e].C - head) / relations[e].B};
-  }
+  setEndStates(head, ends, junction.firstEnd, junction.endCount, relations, states);
   return head;
 }
 

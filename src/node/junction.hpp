@@ -13,19 +13,35 @@ struct JunctionNode {
   int endCount = 0;
 };
 
-inline double solveJunction(const JunctionNode& junction, const int* ends, const EndRelation* relations,
-                            EndState* states) {
-  double weightedHead = 0.0, admittance = 0.0;
-  for (int k = 0; k < junction.endCount; ++k) {
-    const EndRelation& r = relations[ends[junction.firstEnd + k]];
-    weightedHead += r.C / r.B;
-    admittance += 1.0 / r.B;
+// Σ C_i/B_i and Σ 1/B_i over a node's ends: the head of a node where they meet with net outflow q is
+// (Σ C_i/B_i − q) / Σ 1/B_i.
+struct EndRelationSums {
+  double weightedHead = 0.0;  // Σ C_i/B_i, m³/s
+  double admittance = 0.0;    // Σ 1/B_i, m²/s
+};
+inline EndRelationSums sumEndRelations(const int* ends, int firstEnd, int endCount, const EndRelation* relations) {
+  EndRelationSums sums;
+  for (int k = 0; k < endCount; ++k) {
+    const EndRelation& r = relations[ends[firstEnd + k]];
+    sums.weightedHead += r.C / r.B;
+    sums.admittance += 1.0 / r.B;
   }
-  const double head = (weightedHead - junction.demand) / admittance;
-  for (int k = 0; k < junction.endCount; ++k) {
-    const int e = ends[junction.firstEnd + k];
+  return sums;
+}
+// Every end of a node at `head`, with the inflow its relation gives there.
+inline void setEndStates(double head, const int* ends, int firstEnd, int endCount, const EndRelation* relations,
+                         EndState* states) {
+  for (int k = 0; k < endCount; ++k) {
+    const int e = ends[firstEnd + k];
     states[e] = {head, (relations[e].C - head) / relations[e].B};
   }
+}
+
+inline double solveJunction(const JunctionNode& junction, const int* ends, const EndRelation* relations,
+                            EndState* states) {
+  const EndRelationSums sums = sumEndRelations(ends, junction.firstEnd, junction.endCount, relations);
+  const double head = (sums.weightedHead - junction.demand) / sums.admittance;
+  setEndStates(head, ends, junction.firstEnd, junction.endCount, relations, states);
   return head;
 }
 

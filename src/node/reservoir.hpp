@@ -1,7 +1,7 @@
 // Reservoir: fixed head; each connected end takes the flow its relation gives at that head.
 #pragma once
 
-#include "surge/end_relation.hpp"
+#include "node/junction.hpp"
 
 namespace surge {
 
@@ -14,10 +14,7 @@ struct ReservoirNode {
 
 inline double solveReservoir(const ReservoirNode& reservoir, const int* ends, const EndRelation* relations,
                              EndState* states) {
-  for (int k = 0; k < reservoir.endCount; ++k) {
-    const int e = ends[reservoir.firstEnd + k];
-    states[e] = {reservoir.head, (relations[e].C - reservoir.head) / relations[e].B};
-  }
+  setEndStates(reservoir.head, ends, reservoir.firstEnd, reservoir.endCount, relations, states);
   return reservoir.head;
 }
 

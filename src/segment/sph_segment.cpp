@@ -99,8 +99,11 @@ namespace {
 // unit Δt, as a flow rate: the pair is "approaching" (U_lr x_lr < 0) when Q_l > Q_r, and then
 //   Δt·A·Π-term = v_k (α c δ + β h δ²/(kΔx A)) Δt,  δ = Q_l − Q_r,  v_k = V|∂W/∂x|/(kΔx);
 // l loses it and r gains it (antisymmetric: momentum conserved). Otherwise 0.
+// max(x, 0) in the select form the vector max instruction implements.
+inline double positivePart(double x) { return x > 0.0 ? x : 0.0; }
+
 inline double pairViscousFlux(double left, double right, double linear, double quadratic) {
-  const double approach = std::max(left - right, 0.0);
+  const double approach = positivePart(left - right);
   return approach * (linear + quadratic * approach);
 }
 
@@ -153,9 +156,6 @@ SURGE_HOT_LOOP static void momentumKernel(const Steady& steady, int first, int l
 // not five. kPlain: the stage is the whole step (a = 0, b = 1: forward and symplectic Euler), so the
 // blend with the base level is skipped; kQuadratic: β ≠ 0, else the pair flux is linear in the
 // approach speed. Each variant is one compiled loop, selected once per stage.
-// max(x, 0) in the select form the vector max instruction implements.
-inline double positivePart(double x) { return x > 0.0 ? x : 0.0; }
-
 template <class Steady, bool kUnsteady, bool kPlain, bool kQuadratic>
 SURGE_HOT_LOOP static void momentumInterior(const Steady& steady, int first, int last, double w1, double w2,
                                             double linear1, double linear2, double quadratic1, double quadratic2,
@@ -164,14 +164,15 @@ SURGE_HOT_LOOP static void momentumInterior(const Steady& steady, int first, int
                                             const double* __restrict base, double a, double b, double* __restrict out) {
   for (int i = first; i <= last; ++i) {
     const double gradient = w1 * (H[i + 1] - H[i - 1]) + w2 * (H[i + 2] - H[i - 2]);
-    // Approach speeds of the pairs (i−k, i) and (i, i+k): Q_left − Q_right when positive.
-    const double inLeft1 = positivePart(Q[i - 1] - Q[i]), outRight1 = positivePart(Q[i] - Q[i + 1]);
-    const double inLeft2 = positivePart(Q[i - 2] - Q[i]), outRight2 = positivePart(Q[i] - Q[i + 2]);
+    // The pairs (i−k, i) flow in, (i, i+k) flow out.
     double viscous;
     if constexpr (kQuadratic) {
-      viscous = (inLeft1 * (linear1 + quadratic1 * inLeft1) - outRight1 * (linear1 + quadratic1 * outRight1)) +
-                (inLeft2 * (linear2 + quadratic2 * inLeft2) - outRight2 * (linear2 + quadratic2 * outRight2));
+      viscous = (pairViscousFlux(Q[i - 1], Q[i], linear1, quadratic1) - pairViscousFlux(Q[i], Q[i + 1], linear1, quadratic1)) +
+                (pairViscousFlux(Q[i - 2], Q[i], linear2, quadratic2) - pairViscousFlux(Q[i], Q[i + 2], linear2, quadratic2));
     } else {
+      // Approach speeds Q_left − Q_right when positive; β = 0, so the flux is linear in them.
+      const double inLeft1 = positivePart(Q[i - 1] - Q[i]), outRight1 = positivePart(Q[i] - Q[i + 1]);
+      const double inLeft2 = positivePart(Q[i - 2] - Q[i]), outRight2 = positivePart(Q[i] - Q[i + 2]);
       // Products before the difference: GCC turns `x − max(y, 0)` into a branch, which stops vectorisation.
       viscous = (linear1 * inLeft1 + linear2 * inLeft2) - (linear1 * outRight1 + linear2 * outRight2);
     }

@@ -11,7 +11,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-#include <unordered_map>
 #include <utility>
 
 #include "node/dead_end.hpp"
@@ -61,9 +60,6 @@ struct Simulation::Impl {
   };
   std::vector<HeadTable> headTables;
   std::vector<double> nodeHead;
-  // Node index by name, for set-up: NetworkDefinition::findNode is a linear search, and once per pipe
-  // end it made the set-up of a 10 000-pipe network quadratic.
-  std::unordered_map<std::string, int> nodeIndexByName;
   std::unique_ptr<Recorder> recorder;
   std::unique_ptr<MassBalance> massBalance;
   // Threads (docs/performance.md §Threads): what each worker computes in the parallel stages of a
@@ -80,7 +76,6 @@ struct Simulation::Impl {
   explicit Impl(NetworkDefinition definition) : network(std::move(definition)) {
     plan = planTimeSteps(network);
     steady = solveSteadyState(network);
-    for (std::size_t n = 0; n < network.nodes.size(); ++n) nodeIndexByName.emplace(network.nodes[n].name, static_cast<int>(n));
     buildSegments();
     buildNodes();
     partitionWork(1);

@@ -396,9 +396,11 @@ void checkPressureAboveVapour(const NetworkDefinition& network, const SteadyStat
   for (std::size_t i = 0; i < network.nodes.size(); ++i) {
     const NodeDefinition& node = network.nodes[i];
     if (node.kind == NodeKind::reservoir) continue;
-    const bool inlineValve = node.kind == NodeKind::inline_valve;
-    for (const double head : inlineValve ? std::vector<double>{state.nodeHead[i], state.downstreamHead[i]}
-                                         : std::vector<double>{state.nodeHead[i]}) {
+    // An inline valve has a head on each side; every other node one.
+    const double heads[2] = {state.nodeHead[i], state.downstreamHead[i]};
+    const int sides = node.kind == NodeKind::inline_valve ? 2 : 1;
+    for (int side = 0; side < sides; ++side) {
+      const double head = heads[side];
       const double pressureHead = head - node.elevation;
       if (pressureHead >= vapour) continue;
       diagnostics.error(node.location,

@@ -140,8 +140,11 @@ TEST_F(RegressCommand, DifferentColumnsOrTimesAreErrorsNamingTheFile) {
 
   // The run's samples: the data rows of the recorded file (every line but the comments and the header).
   long samples = -1;
-  for (std::size_t start = 0; start < original.size(); start = original.find('\n', start) + 1) {
+  for (std::size_t start = 0; start < original.size();) {
     if (original[start] != '#') ++samples;
+    const std::size_t end = original.find('\n', start);
+    if (end == std::string::npos) break;
+    start = end + 1;
   }
   writeText(goldenFile(), original.substr(0, original.rfind('\n', original.size() - 2) + 1));  // last row dropped
   compared = compare();
