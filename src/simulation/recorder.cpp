@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #include "util/vector_clones.hpp"
 
@@ -121,6 +122,27 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
 }
 
 namespace {
+
+// The time series of a Recording in SampleBlock's order (recording_sink.hpp); const or not, as the
+// recording is.
+template <class RecordingType>
+auto seriesInBlockOrder(RecordingType& recording) {
+  using Series = std::conditional_t<std::is_const_v<RecordingType>, const std::vector<double>, std::vector<double>>;
+  std::vector<Series*> series{&recording.time};
+  for (auto& head : recording.nodeHead) series.push_back(&head);
+  for (auto& ends : recording.pipeEnds) {
+    for (Series* values : {&ends.flowStart, &ends.flowEnd, &ends.headStart, &ends.headEnd}) series.push_back(values);
+  }
+  for (auto& probe : recording.probes) {
+    series.push_back(&probe.head);
+    series.push_back(&probe.flow);
+  }
+  for (auto& valve : recording.inlineValves) {
+    series.push_back(&valve.headDownstream);
+    series.push_back(&valve.flow);
+  }
+  return series;
+}
 
 void updateExtremes(Recording::NodeExtremes& extremes, double head, double time) {
   if (head > extremes.headMax) {
@@ -249,19 +271,7 @@ void Recorder::takeBackFromMemory() {
   if (samples + sampleRows_ > capacity || profileRows + profileRows_ > r.profileRowsPerBlock) {
     throw std::logic_error("Recorder::streamTo: more rows were recorded than one block holds");
   }
-  std::vector<std::vector<double>*> series{&r.time};
-  for (std::vector<double>& head : r.nodeHead) series.push_back(&head);
-  for (Recording::PipeEnds& ends : r.pipeEnds) {
-    for (std::vector<double>* values : {&ends.flowStart, &ends.flowEnd, &ends.headStart, &ends.headEnd}) series.push_back(values);
-  }
-  for (Recording::Probe& probe : r.probes) {
-    series.push_back(&probe.head);
-    series.push_back(&probe.flow);
-  }
-  for (Recording::InlineValve& valve : r.inlineValves) {
-    series.push_back(&valve.headDownstream);
-    series.push_back(&valve.flow);
-  }
+  const std::vector<std::vector<double>*> series = seriesInBlockOrder(r);
   for (std::size_t s = 0; s < series.size(); ++s) {
     double* column = samples_.data() + s * capacity;
     std::copy_backward(column, column + sampleRows_, column + samples + sampleRows_);
@@ -333,19 +343,7 @@ void replayRecording(const Recording& recording, RecordingSink& sink) {
   const std::size_t nodes = recording.nodeHead.size(), pipes = recording.pipeEnds.size(), probes = recording.probes.size(),
                     inlineValves = recording.inlineValves.size();
   const std::size_t capacity = recording.sampleRowsPerBlock;
-  std::vector<const std::vector<double>*> series{&recording.time};
-  for (const std::vector<double>& head : recording.nodeHead) series.push_back(&head);
-  for (const Recording::PipeEnds& ends : recording.pipeEnds) {
-    for (const std::vector<double>* values : {&ends.flowStart, &ends.flowEnd, &ends.headStart, &ends.headEnd}) series.push_back(values);
-  }
-  for (const Recording::Probe& probe : recording.probes) {
-    series.push_back(&probe.head);
-    series.push_back(&probe.flow);
-  }
-  for (const Recording::InlineValve& valve : recording.inlineValves) {
-    series.push_back(&valve.headDownstream);
-    series.push_back(&valve.flow);
-  }
+  const std::vector<const std::vector<double>*> series = seriesInBlockOrder(recording);
   std::vector<double> block(series.size() * capacity);
   for (std::size_t first = 0; first < recording.time.size(); first += capacity) {
     const std::size_t rows = std::min(capacity, recording.time.size() - first);
