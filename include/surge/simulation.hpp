@@ -4,6 +4,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "surge/network_definition.hpp"
@@ -125,6 +126,12 @@ class Simulation {
   double time() const;
   long stepsTaken() const;
   double wallSeconds() const;  // of the last run()
+  // Wall-clock seconds of the stages of a run, in the order they were first noted (summary.json
+  // "stage_wall_seconds"): the constructor notes its own (time_step_plan, steady_state,
+  // segments_and_nodes), run() notes stepping, and a caller may note what it does around them
+  // (loading the file, writing results). Noting a stage again adds to it.
+  void noteStageSeconds(const std::string& stage, double seconds);
+  const std::vector<std::pair<std::string, double>>& stageSeconds() const;
 
   int nodeIndex(const std::string& name) const;  // −1 when absent
   int pipeIndex(const std::string& name) const;

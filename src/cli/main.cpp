@@ -10,6 +10,7 @@
 #include "surge/loader.hpp"
 #include "surge/results_writer.hpp"
 #include "surge/simulation.hpp"
+#include "util/stopwatch.hpp"
 
 namespace {
 
@@ -140,10 +141,13 @@ int main(int argc, char** argv) {
   }
 
   try {
+    surge::Stopwatch loading;
     surge::NetworkDefinition network = surge::loadNetworkFile(runFile);
     surge::applyOverrides(network, overrides);
     surge::validateNetwork(network);
+    const double loadSeconds = loading.seconds();
     surge::Simulation simulation(std::move(network));
+    simulation.noteStageSeconds("load", loadSeconds);
     simulation.setThreads(threads);
     // results.h5 is streamed while the run steps, so memory stays proportional to the network; it
     // is removed again if the run fails (docs/cli.md, "Output files").

@@ -1,78 +1,152 @@
 // results.h5: /time, /nodes/<name>/head (+ head_downstream, flow of an inline valve), /pipes/<name>/{flow_start,flow_end,head_start,head_end},
 // /probes/<name>/{head,flow}, /pipes/<name>/profile/*, /pipes/<name>/envelope/*; a `units` attribute
 // on every dataset; the input YAML and the program version on the root group. Time series are
-// created at their planned size, each recorder block written into its place as one hyperslab.
+// created at their planned size, each recorder block written into its place in the file.
+//
+// A 10 000-pipe network has 46 000 series and 100 000 attributes, so the per-object cost of HDF5
+// is what this file's speed is made of (docs/performance.md §Output): objects are made through the
+// C API with one string type, dataspace and property list each, and without modification times
+// (which also makes two runs of the same network write the same bytes).
 #include "io/results_file.hpp"
 
 #include <H5Cpp.h>
+#include <fcntl.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
+#include <map>
+#include <utility>
 #include <vector>
 
 namespace surge {
 namespace {
 
-void writeStringAttribute(H5::H5Object& object, const std::string& name, const std::string& value) {
-  const H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
-  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
-  attribute.write(type, value);
+// An HDF5 identifier closed when it goes out of scope.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t), const char* what) : id_(id), close_(close) {
+    if (id < 0) throw H5::Exception(what, "the HDF5 library refused it");
+  }
+  ~Handle() { close_(id_); }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void check(herr_t status, const char* what) {
+  if (status < 0) throw H5::Exception(what, "the HDF5 library refused it");
 }
 
-void writeNumberAttribute(H5::H5Object& object, const std::string& name, double value) {
-  H5::Attribute attribute = object.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR));
-  attribute.write(H5::PredType::NATIVE_DOUBLE, &value);
-}
+// What every object of the file is made with, made once.
+struct ObjectFactory {
+  Handle stringType{H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy"};
+  Handle scalar{H5Screate(H5S_SCALAR), H5Sclose, "H5Screate"};
+  Handle groupCreation{H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "H5Pcreate"};
+  // Series: contiguous, with their file space allocated when created and never filled, so that
+  // each block goes straight to its bytes (AppendableDataset).
+  Handle seriesCreation{H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate"};
+  // Datasets written whole through HDF5 (grid positions, envelopes).
+  Handle fixedCreation{H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate"};
+  std::map<std::pair<hsize_t, hsize_t>, std::unique_ptr<Handle>> spaces;  // by (rows, columns)
 
-// A dataset known whole when it is written (grid positions, envelopes).
-void writeFixedSeries(H5::Group& group, const std::string& name, const std::vector<double>& values, const std::string& units) {
-  const hsize_t dims[1] = {values.size()};
-  H5::DataSet dataset = group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims));
-  if (!values.empty()) dataset.write(values.data(), H5::PredType::NATIVE_DOUBLE);
-  writeStringAttribute(dataset, "units", units);
+  ObjectFactory() {
+    check(H5Tset_size(stringType.get(), H5T_VARIABLE), "H5Tset_size");
+    check(H5Pset_obj_track_times(groupCreation.get(), false), "H5Pset_obj_track_times");
+    check(H5Pset_obj_track_times(fixedCreation.get(), false), "H5Pset_obj_track_times");
+    check(H5Pset_obj_track_times(seriesCreation.get(), false), "H5Pset_obj_track_times");
+    check(H5Pset_layout(seriesCreation.get(), H5D_CONTIGUOUS), "H5Pset_layout");
+    check(H5Pset_alloc_time(seriesCreation.get(), H5D_ALLOC_TIME_EARLY), "H5Pset_alloc_time");
+    check(H5Pset_fill_time(seriesCreation.get(), H5D_FILL_TIME_NEVER), "H5Pset_fill_time");
+  }
+
+  hid_t space(hsize_t rows, hsize_t columns) {
+    std::unique_ptr<Handle>& space = spaces[{rows, columns}];
+    if (!space) {
+      const hsize_t dims[2] = {rows, columns};
+      space = std::make_unique<Handle>(H5Screate_simple(columns ? 2 : 1, dims, nullptr), H5Sclose, "H5Screate_simple");
+    }
+    return space->get();
+  }
+
+  hid_t createGroup(hid_t parent, const std::string& name) {
+    const hid_t group = H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, groupCreation.get(), H5P_DEFAULT);
+    if (group < 0) throw H5::GroupIException("createGroup", "cannot create group '" + name + "'");
+    return group;
+  }
+
+  void writeString(hid_t object, const char* name, const std::string& value) {
+    Handle attribute(H5Acreate2(object, name, stringType.get(), scalar.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                     "H5Acreate2");
+    const char* text = value.c_str();
+    check(H5Awrite(attribute.get(), stringType.get(), &text), "H5Awrite");
+  }
+
+  void writeNumber(hid_t object, const char* name, double value) {
+    Handle attribute(H5Acreate2(object, name, H5T_NATIVE_DOUBLE, scalar.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                     "H5Acreate2");
+    check(H5Awrite(attribute.get(), H5T_NATIVE_DOUBLE, &value), "H5Awrite");
+  }
+
+  // A dataset known whole when it is written (grid positions, envelopes).
+  void writeFixedSeries(hid_t group, const char* name, const std::vector<double>& values, const char* units) {
+    Handle dataset(H5Dcreate2(group, name, H5T_NATIVE_DOUBLE, space(values.size(), 0), H5P_DEFAULT,
+                              fixedCreation.get(), H5P_DEFAULT),
+                   H5Dclose, "H5Dcreate2");
+    if (!values.empty()) check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "H5Dwrite");
+    writeString(dataset.get(), "units", units);
+  }
+};
+
+// Writes `bytes` at `offset` of the file open as `descriptor`, whole (pwrite may write less).
+void writeAt(int descriptor, const void* data, std::size_t bytes, off_t offset) {
+  const char* cursor = static_cast<const char*>(data);
+  while (bytes > 0) {
+    const ssize_t written = pwrite(descriptor, cursor, bytes, offset);
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) throw H5::FileIException("append", std::string("cannot write a block: ") + std::strerror(errno));
+    cursor += written, bytes -= static_cast<std::size_t>(written), offset += written;
+  }
 }
 
 // A time series of scalars (columns = 0) or of rows of `columns` values, written block by block
-// into a dataset of the planned number of rows. Contiguous, as a file written after the run: each
-// block is one hyperslab write straight to its place in the file and the library holds no data
-// between blocks (a chunked, extendible dataset costs about 20 KB of memory per open dataset and its
-// chunk index; docs/performance.md). The dataset is closed between blocks and reopened by its
-// address: an open dataset holds about 12 KB of HDF5 state, 550 MB for the 46 000 series of a
-// 10 000-pipe network, while a reopen by address costs a few microseconds per block.
+// into a dataset of the planned number of rows. The dataset is contiguous and its bytes are
+// allocated when it is created, so H5Dget_offset gives where its rows lie in the file, and each
+// block is one pwrite there (the file type is the native double, so memory and file bytes are the
+// same). HDF5 holds nothing for it after creation: no open dataset (12 KB of library state each,
+// 550 MB for the 46 000 series of a 10 000-pipe network) and no reopening per block.
 class AppendableDataset {
  public:
-  AppendableDataset(hid_t file, H5::Group& group, const std::string& name, const std::string& units, hsize_t plannedRows,
+  AppendableDataset(ObjectFactory& factory, hid_t group, const char* name, const char* units, hsize_t plannedRows,
                     hsize_t columns = 0)
-      : file_(file), plannedRows_(plannedRows), columns_(columns) {
-    const hsize_t dims[2] = {plannedRows, columns};
-    H5::DataSet dataset = group.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(columns ? 2 : 1, dims));
-    writeStringAttribute(dataset, "units", units);
-    H5O_info_t info;
-    if (H5Oget_info2(dataset.getId(), &info, H5O_INFO_BASIC) < 0) throw H5::DataSetIException("create", "no object address");
-    address_ = info.addr;
+      : plannedRows_(plannedRows), rowBytes_(sizeof(double) * (columns ? columns : 1)) {
+    Handle dataset(H5Dcreate2(group, name, H5T_NATIVE_DOUBLE, factory.space(plannedRows, columns), H5P_DEFAULT,
+                              factory.seriesCreation.get(), H5P_DEFAULT),
+                   H5Dclose, "H5Dcreate2");
+    factory.writeString(dataset.get(), "units", units);
+    if (plannedRows * rowBytes_ > 0) {
+      const haddr_t offset = H5Dget_offset(dataset.get());
+      if (offset == HADDR_UNDEF) throw H5::DataSetIException("create", std::string("no file space for '") + name + "'");
+      offset_ = static_cast<off_t>(offset);
+    }
   }
 
-  void append(const double* values, hsize_t rows) {
+  void append(int descriptor, const double* values, hsize_t rows) {
     if (rows_ + rows > plannedRows_) {
       throw H5::DataSetIException("append", "more rows than the planned run records (" + std::to_string(plannedRows_) + ")");
     }
-    const hsize_t offset[2] = {rows_, 0}, count[2] = {rows, columns_};
-    const hid_t dataset = H5Oopen_by_addr(file_, address_);
-    const hid_t fileSpace = dataset < 0 ? -1 : H5Dget_space(dataset);
-    const hid_t memorySpace = H5Screate_simple(columns_ ? 2 : 1, count, nullptr);
-    const bool written = fileSpace >= 0 && memorySpace >= 0 &&
-                         H5Sselect_hyperslab(fileSpace, H5S_SELECT_SET, offset, nullptr, count, nullptr) >= 0 &&
-                         H5Dwrite(dataset, H5T_NATIVE_DOUBLE, memorySpace, fileSpace, H5P_DEFAULT, values) >= 0;
-    if (memorySpace >= 0) H5Sclose(memorySpace);
-    if (fileSpace >= 0) H5Sclose(fileSpace);
-    if (dataset >= 0) H5Dclose(dataset);
-    if (!written) throw H5::DataSetIException("append", "cannot write a block of " + std::to_string(rows) + " rows");
+    writeAt(descriptor, values, rows * rowBytes_, offset_ + static_cast<off_t>(rows_ * rowBytes_));
     rows_ += rows;
   }
   bool complete() const { return rows_ == plannedRows_; }
 
  private:
-  hid_t file_;
-  haddr_t address_ = 0;
-  hsize_t rows_ = 0, plannedRows_ = 0, columns_ = 0;
+  off_t offset_ = 0;
+  hsize_t rows_ = 0, plannedRows_ = 0, rowBytes_ = 0;
 };
 
 struct ProfileDatasets {
@@ -83,9 +157,14 @@ struct ProfileDatasets {
 
 struct ResultsFile::Datasets {
   H5::H5File file;
+  ObjectFactory factory;
+  int descriptor = -1;                    // the same file, for the blocks' raw bytes
   std::vector<AppendableDataset> series;  // in SampleBlock's series order
   std::vector<ProfileDatasets> profiles;  // [profile]
   std::vector<std::string> pipeNames;     // [pipe], for the envelope groups
+  ~Datasets() {
+    if (descriptor >= 0) close(descriptor);
+  }
 };
 
 ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path, std::size_t samples, std::size_t profileRows)
@@ -95,6 +174,7 @@ ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path, 
   const hsize_t sampleRows = samples;
   H5::Exception::dontPrint();
   H5::H5File& file = datasets_->file;
+  ObjectFactory& factory = datasets_->factory;
   // A small metadata cache: the file's metadata is written once (the datasets are created up front
   // and each block only writes data), so HDF5's default adaptive cache of up to 32 MB, which grows
   // with the tens of thousands of object headers of a large network, buys nothing.
@@ -108,86 +188,102 @@ ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path, 
   cache.max_size = std::size_t{4} << 20;
   H5Pset_mdc_config(access.getId(), &cache);
   file = H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
+  datasets_->descriptor = open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (datasets_->descriptor < 0) throw H5::FileIException("open", std::string("cannot open for writing: ") + std::strerror(errno));
   std::vector<AppendableDataset>& series = datasets_->series;
-  H5::Group root = file.openGroup("/");
-  writeStringAttribute(root, "surge_version", SURGE_VERSION);
-  writeStringAttribute(root, "network_name", network.name);
-  writeStringAttribute(root, "network_file", network.sourceFile);
-  writeStringAttribute(root, "network_yaml", network.sourceText);
-  writeNumberAttribute(root, "time_step", simulation.plan().dt);
-  writeStringAttribute(root, "units_note", "SI units throughout; each dataset has a `units` attribute");
-  series.emplace_back(file.getId(), root, "time", "s", sampleRows);
+  const hid_t root = file.getId();
+  factory.writeString(root, "surge_version", SURGE_VERSION);
+  factory.writeString(root, "network_name", network.name);
+  factory.writeString(root, "network_file", network.sourceFile);
+  factory.writeString(root, "network_yaml", network.sourceText);
+  factory.writeNumber(root, "time_step", simulation.plan().dt);
+  factory.writeString(root, "units_note", "SI units throughout; each dataset has a `units` attribute");
+  series.emplace_back(factory, root, "time", "s", sampleRows);
 
-  H5::Group nodes = file.createGroup("/nodes");
-  for (const NodeDefinition& node : network.nodes) {
-    H5::Group group = nodes.createGroup(node.name);
-    writeStringAttribute(group, "type", nodeKindName(node.kind));
-    series.emplace_back(file.getId(), group, "head", "m", sampleRows);
+  Handle nodes(factory.createGroup(root, "nodes"), H5Gclose, "H5Gcreate2");
+  for (std::size_t n = 0; n < network.nodes.size(); ++n) {
+    const NodeDefinition& node = network.nodes[n];
+    Handle group(factory.createGroup(nodes.get(), node.name), H5Gclose, "H5Gcreate2");
+    factory.writeString(group.get(), "type", nodeKindName(node.kind));
+    series.emplace_back(factory, group.get(), "head", "m", sampleRows);
   }
-  H5::Group pipes = file.createGroup("/pipes");
+  Handle pipes(factory.createGroup(root, "pipes"), H5Gclose, "H5Gcreate2");
   for (const PipeDefinition& pipe : network.pipes) {
     datasets_->pipeNames.push_back(pipe.name);
-    H5::Group group = pipes.createGroup(pipe.name);
-    writeStringAttribute(group, "start_node", pipe.startNode);
-    writeStringAttribute(group, "end_node", pipe.endNode);
-    writeStringAttribute(group, "solver", solverName(network.solverOf(pipe)));
-    writeStringAttribute(group, "friction", frictionName(network.frictionOf(pipe).model));
-    series.emplace_back(file.getId(), group, "flow_start", "m^3/s", sampleRows);
-    series.emplace_back(file.getId(), group, "flow_end", "m^3/s", sampleRows);
-    series.emplace_back(file.getId(), group, "head_start", "m", sampleRows);
-    series.emplace_back(file.getId(), group, "head_end", "m", sampleRows);
+    Handle group(factory.createGroup(pipes.get(), pipe.name), H5Gclose, "H5Gcreate2");
+    factory.writeString(group.get(), "start_node", pipe.startNode);
+    factory.writeString(group.get(), "end_node", pipe.endNode);
+    factory.writeString(group.get(), "solver", solverName(network.solverOf(pipe)));
+    factory.writeString(group.get(), "friction", frictionName(network.frictionOf(pipe).model));
+    series.emplace_back(factory, group.get(), "flow_start", "m^3/s", sampleRows);
+    series.emplace_back(factory, group.get(), "flow_end", "m^3/s", sampleRows);
+    series.emplace_back(factory, group.get(), "head_start", "m", sampleRows);
+    series.emplace_back(factory, group.get(), "head_end", "m", sampleRows);
   }
   if (!recording.probes.empty()) {
-    H5::Group probes = file.createGroup("/probes");
+    Handle probes(factory.createGroup(root, "probes"), H5Gclose, "H5Gcreate2");
     for (const Recording::Probe& probe : recording.probes) {
-      H5::Group group = probes.createGroup(probe.name);
-      writeStringAttribute(group, "pipe", network.pipes[probe.pipe].name);
-      writeNumberAttribute(group, "x", probe.position);
-      series.emplace_back(file.getId(), group, "head", "m", sampleRows);
-      series.emplace_back(file.getId(), group, "flow", "m^3/s", sampleRows);
+      Handle group(factory.createGroup(probes.get(), probe.name), H5Gclose, "H5Gcreate2");
+      factory.writeString(group.get(), "pipe", network.pipes[probe.pipe].name);
+      factory.writeNumber(group.get(), "x", probe.position);
+      series.emplace_back(factory, group.get(), "head", "m", sampleRows);
+      series.emplace_back(factory, group.get(), "flow", "m^3/s", sampleRows);
     }
   }
   // An inline valve's `head` is its upstream side; the downstream side and the flow through it.
   for (const Recording::InlineValve& valve : recording.inlineValves) {
-    H5::Group group = nodes.openGroup(network.nodes[valve.node].name);
-    writeStringAttribute(group, "head_side", "upstream (pipe '" + network.pipes[valve.upstreamPipe].name + "')");
-    series.emplace_back(file.getId(), group, "head_downstream", "m", sampleRows);
-    series.emplace_back(file.getId(), group, "flow", "m^3/s", sampleRows);
+    Handle group(H5Gopen2(nodes.get(), network.nodes[valve.node].name.c_str(), H5P_DEFAULT), H5Gclose, "H5Gopen2");
+    factory.writeString(group.get(), "head_side", "upstream (pipe '" + network.pipes[valve.upstreamPipe].name + "')");
+    series.emplace_back(factory, group.get(), "head_downstream", "m", sampleRows);
+    series.emplace_back(factory, group.get(), "flow", "m^3/s", sampleRows);
   }
   for (const Recording::Profile& profile : recording.profiles) {
-    H5::Group group = file.createGroup("/pipes/" + network.pipes[profile.pipe].name + "/profile");
-    writeFixedSeries(group, "x", profile.position, "m");
+    Handle pipe(H5Gopen2(pipes.get(), network.pipes[profile.pipe].name.c_str(), H5P_DEFAULT), H5Gclose, "H5Gopen2");
+    Handle group(factory.createGroup(pipe.get(), "profile"), H5Gclose, "H5Gcreate2");
+    factory.writeFixedSeries(group.get(), "x", profile.position, "m");
     const hsize_t points = profile.position.size();
-    datasets_->profiles.push_back({AppendableDataset(file.getId(), group, "time", "s", profileRows),
-                                   AppendableDataset(file.getId(), group, "head", "m", profileRows, points),
-                                   AppendableDataset(file.getId(), group, "flow", "m^3/s", profileRows, points)});
+    datasets_->profiles.push_back({AppendableDataset(factory, group.get(), "time", "s", profileRows),
+                                   AppendableDataset(factory, group.get(), "head", "m", profileRows, points),
+                                   AppendableDataset(factory, group.get(), "flow", "m^3/s", profileRows, points)});
   }
+  // Everything HDF5 holds goes to the file before the first block is written around it.
+  file.flush(H5F_SCOPE_LOCAL);
 }
 
 ResultsFile::~ResultsFile() = default;
 
 void ResultsFile::appendSamples(const SampleBlock& block) {
-  for (std::size_t s = 0; s < datasets_->series.size(); ++s) datasets_->series[s].append(block.series(s), block.rows);
+  const int descriptor = datasets_->descriptor;
+  for (std::size_t s = 0; s < datasets_->series.size(); ++s) datasets_->series[s].append(descriptor, block.series(s), block.rows);
 }
 
 void ResultsFile::appendProfile(const ProfileBlock& block) {
+  const int descriptor = datasets_->descriptor;
   ProfileDatasets& profile = datasets_->profiles[block.profile];
-  profile.time.append(block.time, block.rows);
-  profile.head.append(block.head, block.rows);
-  profile.flow.append(block.flow, block.rows);
+  profile.time.append(descriptor, block.time, block.rows);
+  profile.head.append(descriptor, block.head, block.rows);
+  profile.flow.append(descriptor, block.flow, block.rows);
 }
 
 void ResultsFile::finish(const Recording& recording) {
   H5::H5File& file = datasets_->file;
+  ObjectFactory& factory = datasets_->factory;
   bool complete = true;
   for (const AppendableDataset& series : datasets_->series) complete = complete && series.complete();
   for (const ProfileDatasets& profile : datasets_->profiles) complete = complete && profile.time.complete();
   if (!complete) throw H5::FileIException("finish", "fewer rows were recorded than the file was made for");
-  for (const Recording::Envelope& envelope : recording.envelopes) {
-    H5::Group group = file.createGroup("/pipes/" + datasets_->pipeNames[envelope.pipe] + "/envelope");
-    writeFixedSeries(group, "x", envelope.position, "m");
-    writeFixedSeries(group, "head_max", envelope.headMax, "m");
-    writeFixedSeries(group, "head_min", envelope.headMin, "m");
+  if (close(std::exchange(datasets_->descriptor, -1)) != 0) {
+    throw H5::FileIException("finish", std::string("cannot write the blocks: ") + std::strerror(errno));
+  }
+  if (!recording.envelopes.empty()) {
+    Handle pipes(H5Gopen2(file.getId(), "pipes", H5P_DEFAULT), H5Gclose, "H5Gopen2");
+    for (const Recording::Envelope& envelope : recording.envelopes) {
+      Handle pipe(H5Gopen2(pipes.get(), datasets_->pipeNames[envelope.pipe].c_str(), H5P_DEFAULT), H5Gclose, "H5Gopen2");
+      Handle group(factory.createGroup(pipe.get(), "envelope"), H5Gclose, "H5Gcreate2");
+      factory.writeFixedSeries(group.get(), "x", envelope.position, "m");
+      factory.writeFixedSeries(group.get(), "head_max", envelope.headMax, "m");
+      factory.writeFixedSeries(group.get(), "head_min", envelope.headMin, "m");
+    }
   }
   datasets_->series.clear();
   datasets_->profiles.clear();

@@ -8,6 +8,7 @@
 
 #include "io/results_file.hpp"
 #include "simulation/recorder.hpp"
+#include "util/stopwatch.hpp"
 
 namespace surge {
 namespace {
@@ -107,12 +108,14 @@ StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string
     : state_(new State{simulation, fs::path(directory), OutputPaths(fs::path(directory)), {}, nullptr, false}) {
   try {
     reportingOutputErrors(state_->paths, [&] {
+      Stopwatch stopwatch;
       state_->createdDirectory = createDirectories(state_->directory);
       // Streaming first, so that reading the layout below hands no rows to memory on the way.
       simulation.streamRecordingTo(*this);
       const Recording& recording = simulation.recording();
       state_->file = std::make_unique<ResultsFile>(simulation, state_->paths.resultsTemporary.string(),
                                                    recording.plannedSamples, recording.plannedProfileRows);
+      simulation.noteStageSeconds("results_file_create", stopwatch.seconds());
     });
   } catch (...) {
     state_->discard();
@@ -138,8 +141,10 @@ void StreamedRunOutputs::commit() {
     throw std::logic_error("StreamedRunOutputs::commit: the run has not taken exactly its planned steps");
   }
   reportingOutputErrors(state_->paths, [&] {
+    Stopwatch stopwatch;
     state_->file->finish(state_->simulation.recording());
     state_->file.reset();
+    state_->simulation.noteStageSeconds("results_file_finish", stopwatch.seconds());
     writeSummaryAndRename(state_->simulation, state_->paths);
   });
   state_->committed = true;

@@ -1,9 +1,11 @@
 // summary.json and the terminal summary of a run.
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 #include <sys/resource.h>
+#include <vector>
 
 #include "surge/friction.hpp"
 #include "surge/results_writer.hpp"
@@ -62,6 +64,12 @@ long peakResidentBytes() {
   return usage.ru_maxrss * 1024L;
 }
 
+// Appends `key: value` to a JSON object without the linear duplicate search of ordered_json's
+// operator[] and emplace; node and pipe names are unique (validateNetwork), so none is needed.
+void appendMember(nlohmann::ordered_json& object, const std::string& key, nlohmann::ordered_json value) {
+  object.get_ref<nlohmann::ordered_json::object_t&>().emplace_back(key, std::move(value));
+}
+
 }  // namespace
 
 std::string summaryJson(const Simulation& simulation) {
@@ -76,6 +84,7 @@ std::string summaryJson(const Simulation& simulation) {
   summary["units"] = {{"time", "s"}, {"head", "m"}, {"flow", "m^3/s"}, {"length", "m"}, {"wave_speed", "m/s"},
                       {"wave_speed_adjustment", "fraction (c_used / c_input - 1)"},
                       {"wall_seconds", "s, wall-clock time of the time-stepping loop"},
+                      {"stage_wall_seconds", "s, wall-clock time of each stage of the run, in the order they ran"},
                       {"peak_rss_bytes", "bytes, peak resident memory of the process (getrusage ru_maxrss)"}};
   summary["duration"] = simulation.time();
   summary["time_step"] = plan.dt;
@@ -90,6 +99,21 @@ std::string summaryJson(const Simulation& simulation) {
                                {"largest_wave_speed_adjustment_pipe", plan.largestAdjustmentPipe},
                                {"max_wave_speed_adjustment", plan.adjustmentBound}};
   summary["wall_seconds"] = simulation.wallSeconds();
+  // In the order a `surge run` goes through them (loading is noted after the set-up it precedes),
+  // then any others in the order they were noted.
+  static const char* const kStageOrder[] = {"load", "time_step_plan", "steady_state", "segments_and_nodes",
+                                            "results_file_create", "stepping", "results_file_finish"};
+  const std::vector<std::pair<std::string, double>>& noted = simulation.stageSeconds();
+  nlohmann::ordered_json stages = nlohmann::ordered_json::object();
+  for (const char* stage : kStageOrder) {
+    for (const auto& [name, seconds] : noted) {
+      if (name == stage) appendMember(stages, name, seconds);
+    }
+  }
+  for (const auto& [name, seconds] : noted) {
+    if (std::find(std::begin(kStageOrder), std::end(kStageOrder), name) == std::end(kStageOrder)) appendMember(stages, name, seconds);
+  }
+  summary["stage_wall_seconds"] = std::move(stages);
   summary["threads"] = simulation.threads();
   summary["peak_rss_bytes"] = peakResidentBytes();
   const MassBalanceReport& balance = simulation.massBalance();
@@ -108,10 +132,12 @@ std::string summaryJson(const Simulation& simulation) {
   summary["steady_state"] = {{"iterations", steady.iterations},
                              {"head_residual", steady.headResidual},
                              {"flow_residual", steady.flowResidual}};
-  nlohmann::ordered_json nodes = nlohmann::ordered_json::object();
+  // One entry per node, keyed by index while they are filled: looking a key up in an ordered_json
+  // object is a linear search, which made this quadratic (0.4 s for a 10 000-pipe network).
+  std::vector<nlohmann::ordered_json> nodeEntries(network.nodes.size());
   for (std::size_t n = 0; n < network.nodes.size(); ++n) {
     const Recording::NodeExtremes& extremes = recording.nodeExtremes[n];
-    nodes[network.nodes[n].name] = {{"type", nodeKindName(network.nodes[n].kind)},
+    nodeEntries[n] = {{"type", nodeKindName(network.nodes[n].kind)},
                                     {"initial_head", steady.nodeHead[n]},
                                     {"head_max", extremes.headMax},
                                     {"time_of_head_max", extremes.timeOfHeadMax},
@@ -123,7 +149,7 @@ std::string summaryJson(const Simulation& simulation) {
   for (const Recording::InlineValve& valve : recording.inlineValves) {
     const std::size_t n = static_cast<std::size_t>(valve.node);
     const Recording::NodeExtremes& extremes = valve.downstreamExtremes;
-    nlohmann::ordered_json& entry = nodes[network.nodes[n].name];
+    nlohmann::ordered_json& entry = nodeEntries[n];
     entry["upstream_pipe"] = network.pipes[valve.upstreamPipe].name;
     entry["downstream_pipe"] = network.pipes[valve.downstreamPipe].name;
     entry["downstream"] = {{"initial_head", steady.downstreamHead[n]},
@@ -135,10 +161,12 @@ std::string summaryJson(const Simulation& simulation) {
   }
   for (std::size_t n = 0; n < network.nodes.size(); ++n) {
     const NodeKind kind = network.nodes[n].kind;
-    if (kind == NodeKind::end_valve || kind == NodeKind::inline_valve) nodes[network.nodes[n].name]["initial_flow"] = steady.valveFlow[n];
-    if (network.nodes[n].emitterCoefficient > 0.0) nodes[network.nodes[n].name]["initial_emitter_outflow"] = steady.valveFlow[n];
+    if (kind == NodeKind::end_valve || kind == NodeKind::inline_valve) nodeEntries[n]["initial_flow"] = steady.valveFlow[n];
+    if (network.nodes[n].emitterCoefficient > 0.0) nodeEntries[n]["initial_emitter_outflow"] = steady.valveFlow[n];
   }
-  summary["nodes"] = nodes;
+  nlohmann::ordered_json nodes = nlohmann::ordered_json::object();
+  for (std::size_t n = 0; n < network.nodes.size(); ++n) appendMember(nodes, network.nodes[n].name, std::move(nodeEntries[n]));
+  summary["nodes"] = std::move(nodes);
   nlohmann::ordered_json pipes = nlohmann::ordered_json::object();
   for (std::size_t p = 0; p < network.pipes.size(); ++p) {
     const PipeDefinition& pipe = network.pipes[p];
@@ -178,9 +206,9 @@ std::string summaryJson(const Simulation& simulation) {
                       {"integrator", sphIntegratorName(sph.integrator)}, {"forced", sph.force},
                       {"presmoothing_steps", sph.presmoothingSteps}};
     }
-    pipes[pipe.name] = entry;
+    appendMember(pipes, pipe.name, std::move(entry));
   }
-  summary["pipes"] = pipes;
+  summary["pipes"] = std::move(pipes);
   return summary.dump(2);
 }
 

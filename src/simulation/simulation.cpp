@@ -28,6 +28,7 @@
 #include "simulation/state_scan.hpp"
 #include "simulation/thread_pool.hpp"
 #include "simulation/work_partition.hpp"
+#include "util/stopwatch.hpp"
 #include "surge/friction.hpp"
 #include "surge/valve_maneuver.hpp"
 
@@ -71,11 +72,15 @@ struct Simulation::Impl {
   std::unique_ptr<ThreadPool> pool;
   long step = 0;
   double wallSeconds = 0.0;
+  std::vector<std::pair<std::string, double>> stageSeconds;
   double headBound = 0.0;  // m, runaway bound of checkFinite
 
   explicit Impl(NetworkDefinition definition) : network(std::move(definition)) {
+    Stopwatch stopwatch;
     plan = planTimeSteps(network);
+    noteStage("time_step_plan", stopwatch.lap());
     steady = solveSteadyState(network);
+    noteStage("steady_state", stopwatch.lap());
     buildSegments();
     buildNodes();
     partitionWork(1);
@@ -93,6 +98,17 @@ struct Simulation::Impl {
       relations[2 * p] = segments[p]->startRelation();
       relations[2 * p + 1] = segments[p]->endRelation();
     }
+    noteStage("segments_and_nodes", stopwatch.lap());
+  }
+
+  void noteStage(const std::string& stage, double seconds) {
+    for (auto& [name, total] : stageSeconds) {
+      if (name == stage) {
+        total += seconds;
+        return;
+      }
+    }
+    stageSeconds.emplace_back(stage, seconds);
   }
 
   // Seed §6 ("the first seven time steps after commencing the valve maneuver, two steps before valve
@@ -594,6 +610,7 @@ void Simulation::run(const std::function<void(long, long)>& progress) {
   }
   if (progress) progress(steps, steps);
   impl_->wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  impl_->noteStage("stepping", impl_->wallSeconds);
 }
 
 void Simulation::step() {
@@ -617,6 +634,8 @@ std::size_t Simulation::recordingBufferBytes() const { return impl_->recorder->b
 double Simulation::time() const { return impl_->step * impl_->plan.dt; }
 long Simulation::stepsTaken() const { return impl_->step; }
 double Simulation::wallSeconds() const { return impl_->wallSeconds; }
+void Simulation::noteStageSeconds(const std::string& stage, double seconds) { impl_->noteStage(stage, seconds); }
+const std::vector<std::pair<std::string, double>>& Simulation::stageSeconds() const { return impl_->stageSeconds; }
 
 int Simulation::nodeIndex(const std::string& name) const {
   const NodeDefinition* node = impl_->network.findNode(name);

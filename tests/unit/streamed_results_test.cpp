@@ -3,13 +3,16 @@
 // blocks, recorder buffers that do not grow with the number of steps, and full histories.
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "surge/results_writer.hpp"
 #include "test_networks.hpp"
@@ -212,6 +215,55 @@ TEST(StreamedResults, ExactNumberOfRowsWhenTheRunIsNotWholeBlocks) {
   // The last profile row is the final state.
   const std::vector<double>& heads = simulation.pipeHeads(0);
   EXPECT_TRUE(std::equal(heads.begin(), heads.end(), profile.values.end() - static_cast<long>(heads.size())));
+  fs::remove_all(directory);
+}
+
+// results.h5 carries no modification times, so the same run writes the same bytes: a file can be
+// compared with `cmp` or hashed in a regression suite.
+TEST(StreamedResults, TwoRunsOfANetworkWriteTheSameBytes) {
+  const fs::path directory = scratchDirectory("bytes");
+  std::string bytes[2];
+  for (int run = 0; run < 2; ++run) {
+    Simulation simulation(referenceRigWithProfile(0.05));
+    const fs::path out = directory / std::to_string(run);
+    StreamedRunOutputs outputs(simulation, out.string());
+    simulation.run();
+    outputs.commit();
+    std::ifstream file(out / "results.h5", std::ios::binary);
+    bytes[run].assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+    // HDF5 keeps times in whole seconds: the second run starts in another second.
+    if (run == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  }
+  EXPECT_GT(bytes[0].size(), 10000u);
+  EXPECT_TRUE(bytes[0] == bytes[1]) << "the two files differ";
+  fs::remove_all(directory);
+}
+
+// summary.json's stage_wall_seconds: every stage of the run once, in the order a run goes through
+// them whatever the order they were noted in, the stepping being the loop's wall_seconds.
+TEST(StreamedResults, SummaryTimesEveryStageInRunOrder) {
+  const fs::path directory = scratchDirectory("stages");
+  Simulation simulation(referenceRigWithProfile(0.02));
+  simulation.noteStageSeconds("load", 0.25);
+  {
+    StreamedRunOutputs outputs(simulation, directory.string());
+    simulation.run();
+    outputs.commit();
+  }
+  std::ifstream file(directory / "summary.json");
+  const nlohmann::ordered_json summary = nlohmann::ordered_json::parse(file);
+  const nlohmann::ordered_json& stages = summary.at("stage_wall_seconds");
+  std::vector<std::string> names;
+  for (const auto& [name, seconds] : stages.items()) {
+    names.push_back(name);
+    EXPECT_GE(seconds.get<double>(), 0.0) << name;
+  }
+  const std::vector<std::string> expected{"load", "time_step_plan", "steady_state", "segments_and_nodes",
+                                          "results_file_create", "stepping", "results_file_finish"};
+  EXPECT_EQ(names, expected);
+  EXPECT_EQ(stages.at("load").get<double>(), 0.25);
+  EXPECT_EQ(stages.at("stepping").get<double>(), summary.at("wall_seconds").get<double>());
+  EXPECT_EQ(summary.at("units").at("stage_wall_seconds").get<std::string>().rfind("s,", 0), 0U);
   fs::remove_all(directory);
 }
 
