@@ -112,6 +112,17 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
     r.profileRowsPerBlock = rowsPerBlock(widestProfile * sizeof(double), (2 * profilePoints + r.profiles.size()) * sizeof(double),
                                          r.plannedProfileRows);
   }
+  // Pipe → its profiles and envelopes, each pipe's in their listed order.
+  auto indexByPipe = [&](const auto& items, std::vector<int>& start, std::vector<int>& order) {
+    start.assign(network.pipes.size() + 1, 0);
+    for (const auto& item : items) ++start[item.pipe + 1];
+    for (std::size_t p = 0; p < network.pipes.size(); ++p) start[p + 1] += start[p];
+    order.assign(items.size(), 0);
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < items.size(); ++k) order[next[items[k].pipe]++] = static_cast<int>(k);
+  };
+  indexByPipe(r.profiles, profileStart_, profileOfPipe_);
+  indexByPipe(r.envelopes, envelopeStart_, envelopeOfPipe_);
   for (const Recording::Profile& profile : r.profiles) {
     ProfileBuffer buffer;
     buffer.time.assign(r.profileRowsPerBlock, 0.0);
@@ -179,45 +190,70 @@ SURGE_HOT_LOOP void updateEnvelope(int points, const double* __restrict heads, d
 
 void Recorder::record(long step, double time, const std::vector<double>& nodeHead,
                       const std::vector<std::unique_ptr<PipeSegment>>& segments) {
-  Recording& r = recording_;
-  for (std::size_t n = 0; n < nodeHead.size(); ++n) updateExtremes(r.nodeExtremes[n], nodeHead[n], time);
-  for (Recording::InlineValve& valve : r.inlineValves) {
-    updateExtremes(valve.downstreamExtremes, downstreamHeadOf(valve, segments), time);
-  }
-  for (Recording::Envelope& envelope : r.envelopes) {
-    const std::vector<double>& heads = segments[envelope.pipe]->heads();
-    updateEnvelope(static_cast<int>(heads.size()), heads.data(), envelope.headMax.data(), envelope.headMin.data());
-  }
-  const bool last = step == lastStep_;
-  finished_ = finished_ || last;
+  prepare(step);
+  recordNodes(step, time, nodeHead, 0, static_cast<int>(nodeHead.size()));
+  recordPipes(step, time, segments, 0, static_cast<int>(segments.size()));
+  finishStep(step, time, segments);
+}
+
+void Recorder::prepare(long step) {
   // A full block is handed on when the next row needs its space, so the last block, full or not,
   // goes by recording() or flush() after the run: a run's stepping time (wall_seconds) does not
   // include writing it, and a run that fits one block (most do) writes its file after the stepping.
-  if (!r.profiles.empty() && (step % r.profiles.front().stride == 0 || last)) {
-    if (profileRows_ == r.profileRowsPerBlock) flushProfiles();
-    for (std::size_t k = 0; k < r.profiles.size(); ++k) {
-      const PipeSegment& segment = *segments[r.profiles[k].pipe];
-      ProfileBuffer& buffer = profileBuffers_[k];
+  if (profilesAt(step) && profileRows_ == recording_.profileRowsPerBlock) flushProfiles();
+  if (samplesAt(step) && sampleRows_ == recording_.sampleRowsPerBlock) flushSamples();
+}
+
+void Recorder::recordNodes(long step, double time, const std::vector<double>& nodeHead, int begin, int end) {
+  Recording& r = recording_;
+  for (int n = begin; n < end; ++n) updateExtremes(r.nodeExtremes[n], nodeHead[n], time);
+  if (!samplesAt(step)) return;
+  const std::size_t capacity = r.sampleRowsPerBlock;
+  double* column = samples_.data() + sampleRows_ + capacity;  // series 1 + n: node n
+  for (int n = begin; n < end; ++n) column[n * capacity] = nodeHead[n];
+}
+
+void Recorder::recordPipes(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments, int begin,
+                           int end) {
+  Recording& r = recording_;
+  for (int k = envelopeStart_[begin]; k < envelopeStart_[end]; ++k) {
+    Recording::Envelope& envelope = r.envelopes[envelopeOfPipe_[k]];
+    const std::vector<double>& heads = segments[envelope.pipe]->heads();
+    updateEnvelope(static_cast<int>(heads.size()), heads.data(), envelope.headMax.data(), envelope.headMin.data());
+  }
+  if (profilesAt(step)) {
+    for (int k = profileStart_[begin]; k < profileStart_[end]; ++k) {
+      const int profile = profileOfPipe_[k];
+      const PipeSegment& segment = *segments[r.profiles[profile].pipe];
+      ProfileBuffer& buffer = profileBuffers_[profile];
       const std::size_t points = segment.heads().size();
       buffer.time[profileRows_] = time;
       std::memcpy(buffer.head.data() + profileRows_ * points, segment.heads().data(), points * sizeof(double));
       std::memcpy(buffer.flow.data() + profileRows_ * points, segment.flows().data(), points * sizeof(double));
     }
-    ++profileRows_;
   }
-  if (step % r.sampleStride != 0 && !last) return;
+  if (!samplesAt(step)) return;
   const std::size_t capacity = r.sampleRowsPerBlock;
-  if (sampleRows_ == capacity) flushSamples();
-  double* row = samples_.data() + sampleRows_;
-  row[0] = time;
-  row += capacity;
-  for (std::size_t n = 0; n < nodeHead.size(); ++n, row += capacity) *row = nodeHead[n];
-  for (std::size_t p = 0; p < segments.size(); ++p, row += 4 * capacity) {
+  double* row = samples_.data() + sampleRows_ + (1 + r.nodeHead.size() + 4 * static_cast<std::size_t>(begin)) * capacity;
+  for (int p = begin; p < end; ++p, row += 4 * capacity) {
     row[SampleBlock::flowStart * capacity] = segments[p]->startFlow();
     row[SampleBlock::flowEnd * capacity] = segments[p]->endFlow();
     row[SampleBlock::headStart * capacity] = segments[p]->startHead();
     row[SampleBlock::headEnd * capacity] = segments[p]->endHead();
   }
+}
+
+void Recorder::finishStep(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments) {
+  Recording& r = recording_;
+  for (Recording::InlineValve& valve : r.inlineValves) {
+    updateExtremes(valve.downstreamExtremes, downstreamHeadOf(valve, segments), time);
+  }
+  finished_ = finished_ || step == lastStep_;
+  if (profilesAt(step)) ++profileRows_;
+  if (!samplesAt(step)) return;
+  const std::size_t capacity = r.sampleRowsPerBlock;
+  samples_[sampleRows_] = time;
+  double* row = samples_.data() + sampleRows_ + (1 + r.nodeHead.size() + 4 * r.pipeEnds.size()) * capacity;
   for (const Recording::Probe& probe : r.probes) {
     row[SampleBlock::probeHead * capacity] = segments[probe.pipe]->heads()[probe.point];
     row[SampleBlock::probeFlow * capacity] = segments[probe.pipe]->flows()[probe.point];

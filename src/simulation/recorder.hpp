@@ -36,6 +36,17 @@ class Recorder {
   // as they fill; the last, partial one by flush() or recording(), after the stepping.
   void record(long step, double time, const std::vector<double>& nodeHead,
               const std::vector<std::unique_ptr<PipeSegment>>& segments);
+  // record() in parts, for the threaded stepping (docs/performance.md §Threads); record() is
+  // prepare, recordNodes over all nodes, recordPipes over all pipes and finishStep, in that order.
+  // prepare: one thread, before any part of the step (hands a full block on when the step's row
+  // needs its space). recordNodes, recordPipes: any threads at once on disjoint ranges (extremes,
+  // envelopes, the step's row of each node and pipe). finishStep: one thread, after all parts (the
+  // time, probes and inline valves; counts the row). A step whose finishStep is not called (the run
+  // stopped) is not in the series; its values may be in the extremes and envelopes.
+  void prepare(long step);
+  void recordNodes(long step, double time, const std::vector<double>& nodeHead, int begin, int end);
+  void recordPipes(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments, int begin, int end);
+  void finishStep(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments);
   // Hands the buffered rows on to the sink.
   void flush();
   // Buffered rows go to `sink` from now on, with the rows memory received so far (at most one block;
@@ -62,6 +73,13 @@ class Recorder {
   };
   std::vector<ProfileBuffer> profileBuffers_;  // [profile]
   std::size_t profileRows_ = 0;  // all profiles share one stride, so one row count
+  // The profiles and envelopes of pipe p: profileOfPipe_[profileStart_[p] … profileStart_[p + 1]),
+  // likewise for envelopes, so that recordPipes finds those of its range without a search.
+  std::vector<int> profileStart_, profileOfPipe_, envelopeStart_, envelopeOfPipe_;
+  bool samplesAt(long step) const { return step % recording_.sampleStride == 0 || step == lastStep_; }
+  bool profilesAt(long step) const {
+    return !recording_.profiles.empty() && (step % recording_.profiles.front().stride == 0 || step == lastStep_);
+  }
   void flushSamples();
   void flushProfiles();
   void takeBackFromMemory();

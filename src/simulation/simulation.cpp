@@ -67,7 +67,14 @@ struct Simulation::Impl {
   // step. One block holding everything when the run is serial; no pool then.
   struct WorkerBlock {
     IndexRange pipes, reservoirs, junctions, emitterJunctions, deadEnds, valves, inlineValves;
+    IndexRange recordedNodes;  // node indices this worker records and checks (any worker may read any node)
   };
+  // Per worker, set in the pipe stage: its nodes or pipes failed the fast failure scan this step.
+  // One cache line each, so that workers do not share one.
+  struct alignas(64) SuspectFlag {
+    bool suspect = false;
+  };
+  std::vector<SuspectFlag> suspects;
   std::vector<WorkerBlock> blocks;
   std::unique_ptr<ThreadPool> pool;
   long step = 0;
@@ -342,11 +349,13 @@ struct Simulation::Impl {
     const std::vector<IndexRange> deadEndBlocks = contiguousBlocks(byEnds(deadEnds), workers);
     const std::vector<IndexRange> valveBlocks = contiguousBlocks(byEnds(valves), workers);
     const std::vector<IndexRange> inlineValveBlocks = contiguousBlocks(byEnds(inlineValves), workers);
+    const std::vector<IndexRange> recordedNodeBlocks = contiguousBlocks(std::vector<double>(network.nodes.size(), 1.0), workers);
     blocks.clear();
     for (int w = 0; w < workers; ++w) {
       blocks.push_back({pipes[w], reservoirBlocks[w], junctionBlocks[w], emitterBlocks[w], deadEndBlocks[w], valveBlocks[w],
-                        inlineValveBlocks[w]});
+                        inlineValveBlocks[w], recordedNodeBlocks[w]});
     }
+    suspects.assign(workers, {});
   }
   static int endsOf(const ReservoirNode& node) { return node.endCount; }
   static int endsOf(const JunctionNode& node) { return node.endCount; }
@@ -441,11 +450,13 @@ struct Simulation::Impl {
   }
 
   // Steps up to `lastStep` on the pool, every worker looping over the steps of one task, three
-  // barriers a step: node solves | pipe stage | serial passes | next step. The serial passes are
-  // independent readers of the new state, each writing only its own results, so they run side by
-  // side, each unchanged and whole on one worker: the mass balance's sums on the last worker, check,
-  // recording and progress on the first (the caller's thread), which also decides whether to go on.
-  // A failure of the check is rethrown on the caller's thread.
+  // barriers a step: node solves | pipe stage | serial passes | next step. In the pipe stage each
+  // worker also records its own pipes and a share of the nodes (the recorder's parts write disjoint
+  // places) and runs the failure check's fast scan on them. The serial passes are independent
+  // readers of the new state, each writing only its own results, so they run side by side: the mass
+  // balance's sums on the last worker; on the first (the caller's thread) the whole check when a
+  // scan failed, the recorder's serial part, progress, and whether to go on. A failure is rethrown
+  // on the caller's thread.
   struct ThreadedRun {
     long lastStep = 0;
     const std::function<void(long, long)>* progress = nullptr;
@@ -466,13 +477,23 @@ struct Simulation::Impl {
       solveNodes(block, time);
       pool->barrier();
       advancePipes(block.pipes, newStep);
+      // Recording and the failure scan of this worker's nodes and pipes, while they are in its
+      // cache: they read the new state only, which no worker writes before the next barrier.
+      recorder->recordNodes(newStep, time, nodeHead, block.recordedNodes.begin, block.recordedNodes.end);
+      recorder->recordPipes(newStep, time, segments, block.pipes.begin, block.pipes.end);
+      suspects[worker].suspect = failsFastScan(block, newStep);
       pool->barrier();
       if (sumsMass) massBalance->afterStep(balanceEvaluatedAt(newStep));
       if (worker == 0) {
         step = newStep;
         try {
-          checkAndRecord(time);
+          // The whole check, which names the pipe or node, only when some worker saw a bad value.
+          if (std::any_of(suspects.begin(), suspects.end(), [](const SuspectFlag& flag) { return flag.suspect; })) {
+            checkFinite(time);
+          }
+          recorder->finishStep(step, time, segments);
           if (*run.progress && step % run.reportEvery == 0) (*run.progress)(step, plan.steps);
+          if (step < run.lastStep) recorder->prepare(step + 1);
         } catch (...) {
           run.failure = std::current_exception();
         }
@@ -482,11 +503,29 @@ struct Simulation::Impl {
       if (run.stop) return;
     }
   }
+
+  // The test of checkFinite on one worker's share: a node head beyond the runaway bound (or NaN),
+  // and on the pipe-scan steps a non-finite value or a head beyond the bound in one of its pipes.
+  bool failsFastScan(const WorkerBlock& block, long newStep) const {
+    const IndexRange nodes = block.recordedNodes;
+    const ScanResult heads = scanValues(nodeHead.data() + nodes.begin, static_cast<std::size_t>(nodes.end - nodes.begin));
+    if (!heads.finite || heads.largest > headBound) return true;
+    if (newStep % kPipeScanInterval != 0 && newStep != plan.steps) return false;
+    for (int p = block.pipes.begin; p < block.pipes.end; ++p) {
+      const std::vector<double>& flows = segments[p]->flows();
+      const std::vector<double>& pipeHeads = segments[p]->heads();
+      const ScanResult flow = scanValues(flows.data(), flows.size());
+      const ScanResult head = scanValues(pipeHeads.data(), pipeHeads.size());
+      if (!flow.finite || !head.finite || head.largest > headBound) return true;
+    }
+    return false;
+  }
   static void runStepsOnWorker(void* context, int worker) noexcept { static_cast<Impl*>(context)->runSteps(worker); }
 
   void advanceThreaded(long lastStep, const std::function<void(long, long)>& progress, long reportEvery) {
     if (step >= lastStep) return;
     threadedRun = {lastStep, &progress, reportEvery, false, nullptr};
+    recorder->prepare(step + 1);  // the workers record the first step's row in the pipe stage
     pool->run(&runStepsOnWorker, this);
     if (threadedRun.failure) std::rethrow_exception(std::exchange(threadedRun.failure, nullptr));
   }

@@ -65,6 +65,47 @@ TEST(FailureDetection, DivergingRunStopsNamingThePipeTimeAndCause) {
   }
 }
 
+// The same diverging pipe behind a stable MOC pipe and a junction, so that two workers share the
+// network: the failure scan runs per worker in the pipe stage and the whole check only when a scan
+// fails (docs/performance.md §Threads).
+const char* kDivergingBehindAJunction = R"(fluid: {density: 1000, kinematic_viscosity: 1.0e-6, gravity: 9.81}
+simulation: {duration: 1.0, time_step: {courant: 0.994}}
+defaults: {friction: none, dx: 1.0}
+nodes:
+  - {name: reservoir, type: reservoir, head: 100.0}
+  - {name: joint, type: junction}
+  - {name: valve, type: end_valve, initial_flow: 0.003926990816987241, maneuver: {type: instantaneous, time: 0.0}}
+pipes:
+  - {name: feed, from: reservoir, to: joint, length: 100.0, diameter: 0.1, wave_speed: 1000.0, solver: moc}
+  - {name: seed_pipe, from: joint, to: valve, length: 100.0, diameter: 0.1, wave_speed: 1000.0,
+     solver: sph, sph: {integrator: forward_euler, force: true}}
+)";
+
+TEST(FailureDetection, TwoThreadsStopAtTheSameStepWithTheSameMessage) {
+  std::string messages[2];
+  long steps[2] = {0, 0};
+  std::size_t samples[2] = {0, 0};
+  for (int threads = 1; threads <= 2; ++threads) {
+    Simulation simulation(testing::networkFromText(kDivergingBehindAJunction));
+    simulation.setThreads(threads);
+    ASSERT_EQ(simulation.threads(), threads);
+    try {
+      simulation.run();
+      FAIL() << "the diverging run was not stopped on " << threads << " thread(s)";
+    } catch (const NumericalFailure& failure) {
+      EXPECT_EQ(failure.element(), "pipe 'seed_pipe'");
+      messages[threads - 1] = failure.what();
+    }
+    steps[threads - 1] = simulation.stepsTaken();
+    samples[threads - 1] = simulation.recording().time.size();
+  }
+  EXPECT_EQ(messages[0], messages[1]);
+  EXPECT_EQ(steps[0], steps[1]);
+  EXPECT_LT(steps[0], 1000);
+  // The failing step is not in the series on either (threaded workers write its row, uncounted).
+  EXPECT_EQ(samples[0], samples[1]);
+}
+
 TEST(FailureDetection, CommandLineExitsThreeAndWritesNothing) {
   const fs::path directory = fs::temp_directory_path() / ("surge_failure_" + std::to_string(::getpid()));
   fs::remove_all(directory);

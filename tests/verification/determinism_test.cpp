@@ -1,7 +1,8 @@
 // The same run twice gives bitwise identical results (issue #5): no uninitialised state, no order
 // that depends on addresses or timing. And the same run on 1, 2 or 3 threads gives bitwise identical
 // results (issue #8): every pipe and node is computed by the same code whatever the partition, and
-// the reductions (failure check, recording, mass balance) stay serial in a fixed order. Checked on
+// the reductions (the failure check's verdict, the mass balance's sums) stay serial in a fixed order,
+// and the recording writes every value to its own place whichever worker records it. Checked on
 // a network that exercises both solvers, a history friction term, pre-smoothing and every recorded
 // quantity, and on the 182-pipe looped grid of networks/large.
 #include <gtest/gtest.h>
