@@ -87,6 +87,7 @@ class MapReader {
                                       formatLocation(first->second) + " (expected each key once)");
         continue;
       }
+      entries_.emplace_back(key, it->second);
       if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
       std::string message = "unknown key '" + key + "' in " + what_;
       const std::string suggestion = closestName(key, known_);
@@ -100,15 +101,21 @@ class MapReader {
   }
 
   bool valid() const { return valid_; }
-  bool has(const std::string& key) const { return valid_ && map_[key] && !map_[key].IsNull(); }
-  YAML::Node node(const std::string& key) const { return valid_ ? map_[key] : YAML::Node(); }
+  bool has(const std::string& key) const {
+    const YAML::Node& entry = value(key);
+    return valid_ && entry && !entry.IsNull();
+  }
+  YAML::Node node(const std::string& key) const { return valid_ ? value(key) : YAML::Node(); }
   SourceLocation locationOf(const std::string& key) const {
-    return has(key) ? context_.at(map_[key]) : context_.at(map_);
+    return has(key) ? context_.at(value(key)) : context_.at(map_);
   }
   SourceLocation location() const { return context_.at(map_); }
 
   // A key written with nothing after it ("head:"): present, but its value is null.
-  bool blank(const std::string& key) const { return valid_ && map_[key] && map_[key].IsNull(); }
+  bool blank(const std::string& key) const {
+    const YAML::Node& entry = value(key);
+    return valid_ && entry && entry.IsNull();
+  }
 
   void missing(const std::string& key, const std::string& expected) {
     if (blank(key)) {
@@ -128,7 +135,7 @@ class MapReader {
       if ((required || blank(key)) && valid_) missing(key, expected);
       return std::nullopt;
     }
-    const YAML::Node value = map_[key];
+    const YAML::Node& value = this->value(key);
     if (!value.IsScalar()) {
       context_.error(value, "'" + key + "' in " + what_ + " must be a single value (got " + describeKind(value) + ")");
       return std::nullopt;
@@ -143,16 +150,16 @@ class MapReader {
     std::optional<std::string> word = text(key, required);
     if (!word) return word;
     if (word->empty()) {
-      context_.error(map_[key], "'" + key + "' in " + what_ + " is an empty name (expected a name)");
+      context_.error(value(key), "'" + key + "' in " + what_ + " is an empty name (expected a name)");
       return std::nullopt;
     }
     if (defining && word->find('/') != std::string::npos) {
-      context_.error(map_[key], "'" + key + "' in " + what_ + " contains '/' (expected a name without '/', as " +
+      context_.error(value(key), "'" + key + "' in " + what_ + " contains '/' (expected a name without '/', as " +
                                     "each name becomes a group in results.h5)");
       return std::nullopt;
     }
     if (defining && *word == ".") {
-      context_.error(map_[key], "'" + key + "' in " + what_ + " is '.' (expected another name, as each name " +
+      context_.error(value(key), "'" + key + "' in " + what_ + " is '.' (expected another name, as each name " +
                                     "becomes a group in results.h5)");
       return std::nullopt;
     }
@@ -166,7 +173,7 @@ class MapReader {
       if ((required || blank(key)) && valid_) missing(key, "a number" + inUnit(unit));
       return std::nullopt;
     }
-    return numberFrom(context_, map_[key], "'" + key + "' in " + what_, sign, unit);
+    return numberFrom(context_, value(key), "'" + key + "' in " + what_, sign, unit);
   }
 
   static std::optional<double> numberFrom(ReadContext& context, const YAML::Node& value, const std::string& what,
@@ -196,7 +203,7 @@ class MapReader {
       if (blank(key)) missing(key, "a whole number ≥ 1");
       return std::nullopt;
     }
-    const YAML::Node value = map_[key];
+    const YAML::Node& value = this->value(key);
     long long count = 0;
     if (!value.IsScalar() || !YAML::convert<long long>::decode(value, count) || count < 1 || count > 100000000) {
       context_.error(value, "'" + key + "' in " + what_ + " must be a whole number ≥ 1 (got " + describeKind(value) + ")");
@@ -211,7 +218,7 @@ class MapReader {
       if (blank(key)) missing(key, "a whole number ≥ 0");
       return std::nullopt;
     }
-    const YAML::Node value = map_[key];
+    const YAML::Node& value = this->value(key);
     long long number = 0;
     if (!value.IsScalar() || !YAML::convert<long long>::decode(value, number) || number < 0 || number > 100000000) {
       context_.error(value, "'" + key + "' in " + what_ + " must be a whole number ≥ 0 (got " + describeKind(value) + ")");
@@ -226,7 +233,7 @@ class MapReader {
       if (blank(key)) missing(key, "true or false");
       return std::nullopt;
     }
-    const YAML::Node value = map_[key];
+    const YAML::Node& value = this->value(key);
     bool result = false;
     if (!value.IsScalar() || !YAML::convert<bool>::decode(value, result)) {
       context_.error(value, "'" + key + "' in " + what_ + " must be true or false (got " + describeKind(value) + ")");
@@ -245,11 +252,23 @@ class MapReader {
     std::string message = "unknown " + key + " '" + *word + "' in " + what_;
     const std::string suggestion = closestName(*word, names);
     if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
-    context_.error(map_[key], message + " (expected one of: " + joinNames(names) + ")");
+    context_.error(value(key), message + " (expected one of: " + joinNames(names) + ")");
     return std::nullopt;
   }
 
  private:
+  // The value of `key`, or an undefined node when the mapping has no such key. Looked up in the
+  // entries read once by the constructor: yaml-cpp's own map_[key] makes a new node for every
+  // lookup, which held on to memory until the document was freed and was a third of the time to
+  // load a 10 000-pipe network.
+  const YAML::Node& value(const std::string& key) const {
+    static const YAML::Node absent(YAML::NodeType::Undefined);
+    for (const auto& [name, entry] : entries_) {
+      if (name == key) return entry;
+    }
+    return absent;
+  }
+
   // The key itself, for problems with a value that has no position of its own.
   YAML::Node keyNode(const std::string& key) const {
     for (auto it = map_.begin(); it != map_.end(); ++it) {
@@ -262,6 +281,7 @@ class MapReader {
   YAML::Node map_;
   std::string what_;
   std::vector<std::string> known_;
+  std::vector<std::pair<std::string, YAML::Node>> entries_;  // each key's first entry, in file order
   std::set<std::string> misspelt_;  // known keys suggested for an unknown key
   bool valid_ = true;
 };
