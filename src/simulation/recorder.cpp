@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <type_traits>
@@ -20,6 +21,7 @@ static long strideFor(std::optional<double> interval, double dt) {
 // large HDF5 writes per run instead of one per step), at most kMaxRowsPerBlock, and small enough
 // that all buffers of one kind together stay within kBufferBudgetBytes on a large network.
 constexpr std::size_t kMaxRowsPerBlock = 1024;
+constexpr std::size_t kDoublesPerLine = 8;  // a 64-byte cache line
 constexpr std::size_t kTargetDatasetBlockBytes = std::size_t{1} << 20;
 // 256 MiB: every block costs one write per dataset (about 30 µs each in HDF5 however few its rows),
 // and a large network has one dataset per node and pipe end (46 000 for 10 226 pipes), so a budget
@@ -123,6 +125,19 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
   };
   indexByPipe(r.profiles, profileStart_, profileOfPipe_);
   indexByPipe(r.envelopes, envelopeStart_, envelopeOfPipe_);
+  std::size_t envelopeDoubles = 0;
+  for (const Recording::Envelope& envelope : r.envelopes) {
+    const std::size_t padded = (envelope.position.size() + kDoublesPerLine - 1) / kDoublesPerLine * kDoublesPerLine;
+    envelopeOffset_.push_back(envelopeDoubles);
+    envelopePadded_.push_back(padded);
+    envelopeDoubles += 2 * padded;
+  }
+  envelopeStorage_.assign(envelopeDoubles + kDoublesPerLine, 0.0);  // room to start on a line boundary
+  for (std::size_t k = 0; k < r.envelopes.size(); ++k) {
+    double* highest = envelopeBase() + envelopeOffset_[k];
+    std::fill(highest, highest + envelopePadded_[k], -INFINITY);
+    std::fill(highest + envelopePadded_[k], highest + 2 * envelopePadded_[k], INFINITY);
+  }
   for (const Recording::Profile& profile : r.profiles) {
     ProfileBuffer buffer;
     buffer.time.assign(r.profileRowsPerBlock, 0.0);
@@ -217,9 +232,10 @@ void Recorder::recordPipes(long step, double time, const std::vector<std::unique
                            int end) {
   Recording& r = recording_;
   for (int k = envelopeStart_[begin]; k < envelopeStart_[end]; ++k) {
-    Recording::Envelope& envelope = r.envelopes[envelopeOfPipe_[k]];
-    const std::vector<double>& heads = segments[envelope.pipe]->heads();
-    updateEnvelope(static_cast<int>(heads.size()), heads.data(), envelope.headMax.data(), envelope.headMin.data());
+    const int envelope = envelopeOfPipe_[k];
+    const std::vector<double>& heads = segments[r.envelopes[envelope].pipe]->heads();
+    double* highest = envelopeBase() + envelopeOffset_[envelope];
+    updateEnvelope(static_cast<int>(heads.size()), heads.data(), highest, highest + envelopePadded_[envelope]);
   }
   if (profilesAt(step)) {
     for (int k = profileStart_[begin]; k < profileStart_[end]; ++k) {
@@ -336,7 +352,23 @@ const Recording& Recorder::recording() {
   // A streaming sink gets the rows by blocks during the run and the last one once the run is over
   // (before that, reading the layout must not hand it rows: the file may not exist yet).
   if (sink_ == &memory_ || finished_) flush();
+  copyEnvelopesToRecording();
   return recording_;
+}
+
+double* Recorder::envelopeBase() {
+  const auto address = reinterpret_cast<std::uintptr_t>(envelopeStorage_.data());
+  const std::uintptr_t line = kDoublesPerLine * sizeof(double);
+  return envelopeStorage_.data() + ((line - address % line) % line) / sizeof(double);
+}
+
+void Recorder::copyEnvelopesToRecording() {
+  for (std::size_t k = 0; k < recording_.envelopes.size(); ++k) {
+    Recording::Envelope& envelope = recording_.envelopes[k];
+    const double* highest = envelopeBase() + envelopeOffset_[k];
+    std::copy(highest, highest + envelope.headMax.size(), envelope.headMax.begin());
+    std::copy(highest + envelopePadded_[k], highest + envelopePadded_[k] + envelope.headMin.size(), envelope.headMin.begin());
+  }
 }
 
 std::size_t Recorder::bufferedBytes() const {

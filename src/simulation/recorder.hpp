@@ -76,6 +76,15 @@ class Recorder {
   // The profiles and envelopes of pipe p: profileOfPipe_[profileStart_[p] … profileStart_[p + 1]),
   // likewise for envelopes, so that recordPipes finds those of its range without a search.
   std::vector<int> profileStart_, profileOfPipe_, envelopeStart_, envelopeOfPipe_;
+  // The envelopes' running extremes while the run steps: envelope k's highest values start at
+  // envelopeBase() + envelopeOffset_[k] and its lowest values a padded length after, each on a
+  // 64-byte boundary, so that the update at every step stores whole cache lines (the Recording's
+  // own vectors are wherever malloc put them: their split stores made the update 2.3× slower,
+  // 18 % of the reference run). Copied to the Recording whenever it is read.
+  std::vector<double> envelopeStorage_;
+  std::vector<std::size_t> envelopeOffset_, envelopePadded_;  // [envelope], in doubles
+  double* envelopeBase();
+  void copyEnvelopesToRecording();
   bool samplesAt(long step) const { return step % recording_.sampleStride == 0 || step == lastStep_; }
   bool profilesAt(long step) const {
     return !recording_.profiles.empty() && (step % recording_.profiles.front().stride == 0 || step == lastStep_);
