@@ -31,13 +31,14 @@ class FrictionFactorTable {
   const double* slopes() const { return slope_.data(); }
   double relativeRoughness() const { return relativeRoughness_; }
 
- private:
+  // The bucket layout, for vector versions of lookup (segment/moc_segment.cpp).
   static constexpr int kMantissaBits = 7;
   static constexpr int kShift = 52 - kMantissaBits;
   static constexpr int kOctaves = 34;  // Re from 1 to 2^34 ≈ 1.7e10
   static constexpr std::uint64_t kBuckets = std::uint64_t{kOctaves} << kMantissaBits;
   static constexpr std::uint64_t kFirstBucket = std::bit_cast<std::uint64_t>(1.0) >> kShift;
 
+ private:
   double relativeRoughness_;
   std::vector<double> value_, slope_;
 };

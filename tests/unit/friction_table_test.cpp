@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include "friction/friction_factor_table.hpp"
+#include "segment/moc_segment.hpp"
 #include "surge/friction.hpp"
 
 namespace surge {
@@ -38,6 +41,32 @@ TEST(FrictionFactorTable, LaminarLimitAndBeyondTheTable) {
   for (double huge : {1e11, 1e13}) {
     EXPECT_NEAR(table.lambdaTimesReynolds(huge) / (swameeFrictionFactor(huge, 1e-4) * huge), 1.0, 1e-5) << huge;
   }
+}
+
+}  // namespace
+}  // namespace surge
+
+namespace surge {
+namespace {
+
+// The MOC segment's loop over points (AVX-512 gathers where the machine has them, the portable loop
+// elsewhere) gives bit for bit the scalar lookup, over the whole table, below Re = 1, beyond the
+// table, at bucket edges, for reversed flows, zero, and a NaN (passed on, not hidden).
+TEST(FrictionFactorTable, PointLoopMatchesTheScalarLookupBitForBit) {
+  const FrictionFactorTable table(1e-4);
+  const double reynoldsPerFlow = 6.1e7, scale = 1.7;
+  std::vector<double> flows;
+  for (double reynolds = 1e-3; reynolds < 1e12; reynolds *= 1.013) flows.push_back(reynolds / reynoldsPerFlow);
+  for (int octave = 0; octave < 40; ++octave) flows.push_back(-std::ldexp(1.0, octave) / reynoldsPerFlow);  // bucket edges
+  flows.insert(flows.end(), {0.0, -0.0, 1e-300, -7.17e-5, std::nan("")});
+  std::vector<double> impedance(flows.size());
+  quasiSteadyImpedance(static_cast<int>(flows.size()), scale, reynoldsPerFlow, table.values(), table.slopes(), flows.data(),
+                       impedance.data());
+  for (std::size_t i = 0; i < flows.size(); ++i) {
+    const double expected = scale * FrictionFactorTable::lookup(table.values(), table.slopes(), std::abs(flows[i]) * reynoldsPerFlow);
+    EXPECT_EQ(std::memcmp(&expected, &impedance[i], sizeof(double)), 0) << "Q = " << flows[i] << ": " << expected << " vs " << impedance[i];
+  }
+  EXPECT_TRUE(std::isnan(impedance.back()));
 }
 
 }  // namespace
