@@ -20,10 +20,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-enum class OutputMode { memory, streamed, fullHistoryStreamed, fullHistoryDiscarded, writtenAtTheEnd };
+enum class OutputMode {
+  memory,
+  streamed,
+  fullHistoryStreamed,
+  fullHistoryDiscarded,
+  writtenAtTheEnd,
+  solveAlone,
+  everyNodeEveryStep
+};
 const char* kModeNames[] = {"file outputs in memory (no file)", "file outputs streamed to results.h5",
                             "full history streamed to results.h5", "full history, blocks discarded (recorder only)",
-                            "file outputs in memory, results.h5 written after the run"};
+                            "file outputs in memory, results.h5 written after the run",
+                            "the solve alone: no envelope, probe or profile, series at the start and end only, streamed",
+                            "every node head and pipe end at every step, streamed (no envelope, probe or profile)"};
 
 // A sink that drops every block: the recorder's own copying without any file.
 class DiscardingSink final : public RecordingSink {
@@ -38,6 +48,13 @@ void referenceRunOutput(benchmark::State& state) {
   RunOverrides overrides;
   overrides.recordAll = mode == OutputMode::fullHistoryStreamed || mode == OutputMode::fullHistoryDiscarded;
   applyOverrides(network, overrides);
+  if (mode == OutputMode::solveAlone || mode == OutputMode::everyNodeEveryStep) {
+    // "Recording every node every step" (issue #8) against the same run recording nothing along the way.
+    network.outputs.probes.clear();
+    network.outputs.envelopePipes.clear();
+    network.outputs.profilePipes.clear();
+    network.outputs.samplingInterval = mode == OutputMode::solveAlone ? network.duration : 1e-12;
+  }
   // SURGE_BENCH_OUTPUT_DIR=/dev/shm measures without the disk (tmpfs): only the copies remain.
   const char* parent = std::getenv("SURGE_BENCH_OUTPUT_DIR");
   const fs::path directory = (parent ? fs::path(parent) : fs::temp_directory_path()) /
@@ -70,7 +87,7 @@ void referenceRunOutput(benchmark::State& state) {
   state.counters["results_MB"] = bytes / 1e6;
   state.SetLabel(kModeNames[state.range(0)]);
 }
-BENCHMARK(referenceRunOutput)->Name("BM_ReferenceRunOutput")->DenseRange(0, 4)->ArgName("output")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(referenceRunOutput)->Name("BM_ReferenceRunOutput")->DenseRange(0, 6)->ArgName("output")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace surge

@@ -27,6 +27,7 @@ struct RunOverrides {
   // Full histories: head and flow at every grid point of every pipe at every step (profiles of
   // every pipe, interval one step); the series keep the file's sampling interval.
   bool recordAll = false;
+  std::optional<double> samplingInterval;  // s: outputs.sampling_interval of the series; below Δt, every step
 };
 void applyOverrides(NetworkDefinition& network, const RunOverrides& overrides);
 

@@ -84,6 +84,11 @@ int main(int argc, char** argv) {
          "--duration", [&](double duration) { overrides.duration = duration; }, "Simulated time in s")
       ->check(CLI::PositiveNumber)
       ->type_name("S");
+  run->add_option_function<double>(
+         "--sampling-interval", [&](double interval) { overrides.samplingInterval = interval; },
+         "Interval in s of the time series (/time, node heads, pipe ends, probes); below the time step: every step")
+      ->check(CLI::PositiveNumber)
+      ->type_name("S");
   run->add_flag("--record-all", overrides.recordAll,
                 "Record head and flow at every grid point of every pipe at every step (profiles of every pipe), streamed to results.h5");
   run->add_option("--threads,-j", threads,

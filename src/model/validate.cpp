@@ -252,6 +252,7 @@ void applyOverrides(NetworkDefinition& network, const RunOverrides& overrides) {
     }
   }
   if (overrides.duration) network.duration = *overrides.duration;
+  if (overrides.samplingInterval) network.outputs.samplingInterval = *overrides.samplingInterval;
   if (overrides.recordAll) {
     // Every grid point of every pipe at every step; the series keep the file's sampling interval
     // (the node heads are the pipes' end points, and the mass balance stays evaluated at samples).

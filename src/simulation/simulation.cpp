@@ -408,10 +408,16 @@ struct Simulation::Impl {
       nodeHead[node.node] = solveInlineValve(node, valveOpening(*node.maneuver, time), r, states);
     }
   }
-  // The mass balance compares stored volumes at the sampled steps and the last one.
-  bool balanceEvaluatedAt(long newStep) const {
-    return newStep % recorder->sampleStride() == 0 || newStep == plan.steps;
+  // The mass balance compares stored volumes at every sampled step that is a multiple of
+  // balanceStride() and at the last one. Summing the stored volume is a pass over every grid
+  // point, so at every step it cost as much as the envelope (9 % of the reference run when the
+  // series were sampled every step); every 16 steps or more it is below 1 %.
+  static constexpr long kMinimumBalanceStride = 16;
+  long balanceStride() const {
+    const long stride = recorder->sampleStride();
+    return stride * ((kMinimumBalanceStride + stride - 1) / stride);
   }
+  bool balanceEvaluatedAt(long newStep) const { return newStep % balanceStride() == 0 || newStep == plan.steps; }
   // The pipe stage, in one pass per pipe while its data is in cache: advance the interior, apply the
   // pipe's pre-smoothing windows (in their listed order), measure it for the mass balance, and form
   // its end relations for the next step's node solves (they depend only on its new state).

@@ -419,6 +419,18 @@ TEST(InvalidInputCommandLine, RunOfAGoodFileWritesItsOutputs) {
   EXPECT_TRUE(fs::exists(out.path() / "summary.json"));
 }
 
+// A sampling interval must be a positive number of seconds: a usage error (exit 2) naming the option.
+TEST(InvalidInputCommandLine, NonPositiveSamplingIntervalIsAUsageError) {
+  for (const char* value : {"0", "-1e-3", "often"}) {
+    const TemporaryDirectory out("run_sampling");
+    const CommandResult result = runSurge("run " + quoted(sourcePath("networks/martins2016_test1.yaml")) +
+                                          " --quiet --sampling-interval " + value + " --out " + quoted(out.path().string()));
+    EXPECT_EQ(result.exitStatus, 2) << value << ": " << result.standardError;
+    EXPECT_NE(result.standardError.find("--sampling-interval"), std::string::npos) << result.standardError;
+    EXPECT_FALSE(fs::exists(out.path() / "results.h5"));
+  }
+}
+
 TEST(InvalidInputCommandLine, RunOfABadFileDoesNotCreateTheOutputDirectory) {
   const TemporaryDirectory parent("run_parent");
   const fs::path out = parent.path() / "out";

@@ -298,6 +298,22 @@ TEST(StreamedResults, RecorderBuffersDoNotGrowWithTheNumberOfSteps) {
   EXPECT_LT(bytes[1], std::size_t{4} << 20);
 }
 
+// `surge run --sampling-interval`: the series' stride replaced, rounded to whole steps; below Δt,
+// every step.
+TEST(StreamedResults, SamplingIntervalOverrideSetsTheSeriesStride) {
+  for (const auto& [interval, stride] : {std::pair{1e-9, 1L}, std::pair{1.6e-4, 10L}}) {
+    NetworkDefinition network = referenceRigWithProfile(0.01);
+    RunOverrides overrides;
+    overrides.samplingInterval = interval;
+    applyOverrides(network, overrides);
+    Simulation simulation(network);
+    ASSERT_DOUBLE_EQ(simulation.plan().dt, 1.6e-5);
+    EXPECT_EQ(simulation.recording().sampleStride, stride);
+    simulation.run();
+    EXPECT_EQ(simulation.recording().time.size(), expectedSamples(simulation.plan().steps, stride)) << interval;
+  }
+}
+
 TEST(StreamedResults, StreamingMustStartBeforeTheFirstStep) {
   Simulation simulation(referenceRigWithProfile(0.01));
   simulation.step();
