@@ -103,6 +103,7 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
   r.plannedSamples = plannedRowsOf(plan.steps, r.sampleStride);
   r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), seriesCount_ * sizeof(double), r.plannedSamples);
   samples_.assign(seriesCount_ * r.sampleRowsPerBlock, 0.0);
+  stage_.assign(kStagedRows * seriesCount_, 0.0);
   std::size_t widestProfile = 0, profilePoints = 0;
   for (const Recording::Profile& profile : r.profiles) {
     widestProfile = std::max(widestProfile, profile.position.size());
@@ -223,9 +224,9 @@ void Recorder::recordNodes(long step, double time, const std::vector<double>& no
   Recording& r = recording_;
   for (int n = begin; n < end; ++n) updateExtremes(r.nodeExtremes[n], nodeHead[n], time);
   if (!samplesAt(step)) return;
-  const std::size_t capacity = r.sampleRowsPerBlock;
-  double* column = samples_.data() + sampleRows_ + capacity;  // series 1 + n: node n
-  for (int n = begin; n < end; ++n) column[n * capacity] = nodeHead[n];
+  double* row = stagedRow() + 1;  // series 1 + n: node n
+  for (int n = begin; n < end; ++n) row[n] = nodeHead[n];
+  if (completesStagedRows()) moveStagedRows(1 + begin, 1 + end);
 }
 
 void Recorder::recordPipes(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments, int begin,
@@ -249,14 +250,15 @@ void Recorder::recordPipes(long step, double time, const std::vector<std::unique
     }
   }
   if (!samplesAt(step)) return;
-  const std::size_t capacity = r.sampleRowsPerBlock;
-  double* row = samples_.data() + sampleRows_ + (1 + r.nodeHead.size() + 4 * static_cast<std::size_t>(begin)) * capacity;
-  for (int p = begin; p < end; ++p, row += 4 * capacity) {
-    row[SampleBlock::flowStart * capacity] = segments[p]->startFlow();
-    row[SampleBlock::flowEnd * capacity] = segments[p]->endFlow();
-    row[SampleBlock::headStart * capacity] = segments[p]->startHead();
-    row[SampleBlock::headEnd * capacity] = segments[p]->endHead();
+  const std::size_t first = 1 + r.nodeHead.size() + 4 * static_cast<std::size_t>(begin);  // pipe `begin`'s first series
+  double* row = stagedRow() + first;
+  for (int p = begin; p < end; ++p, row += 4) {
+    row[SampleBlock::flowStart] = segments[p]->startFlow();
+    row[SampleBlock::flowEnd] = segments[p]->endFlow();
+    row[SampleBlock::headStart] = segments[p]->startHead();
+    row[SampleBlock::headEnd] = segments[p]->endHead();
   }
+  if (completesStagedRows()) moveStagedRows(first, first + 4 * static_cast<std::size_t>(end - begin));
 }
 
 void Recorder::finishStep(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments) {
@@ -267,28 +269,55 @@ void Recorder::finishStep(long step, double time, const std::vector<std::unique_
   finished_ = finished_ || step == lastStep_;
   if (profilesAt(step)) ++profileRows_;
   if (!samplesAt(step)) return;
-  const std::size_t capacity = r.sampleRowsPerBlock;
-  samples_[sampleRows_] = time;
-  double* row = samples_.data() + sampleRows_ + (1 + r.nodeHead.size() + 4 * r.pipeEnds.size()) * capacity;
+  double* staged = stagedRow();
+  staged[0] = time;
+  const std::size_t first = 1 + r.nodeHead.size() + 4 * r.pipeEnds.size();  // the probes' first series
+  double* row = staged + first;
   for (const Recording::Probe& probe : r.probes) {
-    row[SampleBlock::probeHead * capacity] = segments[probe.pipe]->heads()[probe.point];
-    row[SampleBlock::probeFlow * capacity] = segments[probe.pipe]->flows()[probe.point];
-    row += 2 * capacity;
+    row[SampleBlock::probeHead] = segments[probe.pipe]->heads()[probe.point];
+    row[SampleBlock::probeFlow] = segments[probe.pipe]->flows()[probe.point];
+    row += 2;
   }
   for (const Recording::InlineValve& valve : r.inlineValves) {
-    row[SampleBlock::valveHeadDownstream * capacity] = downstreamHeadOf(valve, segments);
-    row[SampleBlock::valveFlow * capacity] = flowOf(valve, segments);
-    row += 2 * capacity;
+    row[SampleBlock::valveHeadDownstream] = downstreamHeadOf(valve, segments);
+    row[SampleBlock::valveFlow] = flowOf(valve, segments);
+    row += 2;
+  }
+  if (completesStagedRows()) {
+    moveStagedRows(0, 1);
+    moveStagedRows(first, seriesCount_);
+    stagedFrom_ = sampleRows_ + 1;
   }
   ++sampleRows_;
 }
 
+void Recorder::moveStagedRows(std::size_t begin, std::size_t end) {
+  const std::size_t groupStart = sampleRows_ - sampleRows_ % kStagedRows;
+  moveStagedRows(begin, end, std::max(groupStart, stagedFrom_), sampleRows_ + 1);
+}
+
+void Recorder::moveStagedRows(std::size_t begin, std::size_t end, std::size_t firstRow, std::size_t endRow) {
+  const std::size_t capacity = recording_.sampleRowsPerBlock;
+  for (std::size_t s = begin; s < end; ++s) {
+    double* column = samples_.data() + s * capacity;
+    for (std::size_t row = firstRow; row < endRow; ++row) column[row] = stage_[(row % kStagedRows) * seriesCount_ + s];
+  }
+}
+
+void Recorder::moveUnfinishedStagedRows() {
+  // The rows of a group that a flush or the end of a block cut short.
+  if (stagedFrom_ < sampleRows_) moveStagedRows(0, seriesCount_, stagedFrom_, sampleRows_);
+  stagedFrom_ = sampleRows_;
+}
+
 void Recorder::flushSamples() {
   if (sampleRows_ == 0) return;
+  moveUnfinishedStagedRows();
   const Recording& r = recording_;
   sink_->appendSamples({sampleRows_, r.sampleRowsPerBlock, r.nodeHead.size(), r.pipeEnds.size(), r.probes.size(),
                         r.inlineValves.size(), samples_.data()});
   sampleRows_ = 0;
+  stagedFrom_ = 0;
   handedOn_ = true;
 }
 
@@ -317,6 +346,7 @@ void Recorder::streamTo(RecordingSink& sink) {
 // Rows already handed to memory (recording() was read before streaming began, e.g. for the file's
 // layout) move back into the buffers ahead of the rows still there, so the new sink gets every row.
 void Recorder::takeBackFromMemory() {
+  moveUnfinishedStagedRows();
   Recording& r = recording_;
   const std::size_t samples = r.time.size(), capacity = r.sampleRowsPerBlock;
   std::size_t profileRows = r.profiles.empty() ? 0 : r.profiles.front().time.size();
@@ -331,6 +361,7 @@ void Recorder::takeBackFromMemory() {
     series[s]->clear();
   }
   sampleRows_ += samples;
+  stagedFrom_ = sampleRows_;  // the rows taken back are in the columns already
   for (std::size_t k = 0; k < r.profiles.size(); ++k) {
     Recording::Profile& profile = r.profiles[k];
     ProfileBuffer& buffer = profileBuffers_[k];
@@ -372,7 +403,7 @@ void Recorder::copyEnvelopesToRecording() {
 }
 
 std::size_t Recorder::bufferedBytes() const {
-  std::size_t doubles = samples_.capacity();
+  std::size_t doubles = samples_.capacity() + stage_.capacity();
   for (const ProfileBuffer& buffer : profileBuffers_) doubles += buffer.time.capacity() + buffer.head.capacity() + buffer.flow.capacity();
   return doubles * sizeof(double);
 }

@@ -67,6 +67,19 @@ class Recorder {
   std::size_t seriesCount_ = 0;
   std::vector<double> samples_;  // [series][sampleRowsPerBlock], SampleBlock's layout
   std::size_t sampleRows_ = 0;
+  // A sample row is written whole into stage_, [row % kStagedRows][series], and every kStagedRows
+  // rows each series' values move into its column of samples_ together: a row written straight
+  // into the columns touched one cache line per series, 46 000 a step on a 10 000-pipe network.
+  // Each part of a step moves the series it wrote (recordNodes, recordPipes, finishStep), so the
+  // threaded stepping moves them in parallel; a flush first moves the rows of a group it cuts short.
+  static constexpr std::size_t kStagedRows = 8;
+  std::vector<double> stage_;
+  std::size_t stagedFrom_ = 0;  // rows of the block before this one are in samples_ already
+  double* stagedRow() { return stage_.data() + (sampleRows_ % kStagedRows) * seriesCount_; }
+  bool completesStagedRows() const { return sampleRows_ % kStagedRows == kStagedRows - 1; }
+  void moveStagedRows(std::size_t begin, std::size_t end);  // series [begin, end) of the group this row completes
+  void moveStagedRows(std::size_t begin, std::size_t end, std::size_t firstRow, std::size_t endRow);
+  void moveUnfinishedStagedRows();
   bool finished_ = false;  // the last step has been recorded
   struct ProfileBuffer {
     std::vector<double> time, head, flow;  // [row], [row][point], [row][point]

@@ -419,11 +419,13 @@ struct Simulation::Impl {
   }
   bool balanceEvaluatedAt(long newStep) const { return newStep % balanceStride() == 0 || newStep == plan.steps; }
   // The pipe stage, in one pass per pipe while its data is in cache: advance the interior, apply the
-  // pipe's pre-smoothing windows (in their listed order), measure it for the mass balance, and form
-  // its end relations for the next step's node solves (they depend only on its new state).
-  // `newStep` is the new time level; `presmoothing` is ordered by pipe (partitionWork).
+  // pipe's pre-smoothing windows (in their listed order), measure it for the mass balance, form its
+  // end relations for the next step's node solves (they depend only on its new state), and record
+  // it (envelope, profile, its four end series). `newStep` is the new time level; `presmoothing` is
+  // ordered by pipe (partitionWork).
   void advancePipes(IndexRange pipes, long newStep) {
     const bool evaluate = balanceEvaluatedAt(newStep);
+    const double time = newStep * plan.dt;
     auto window = std::lower_bound(presmoothing.begin(), presmoothing.end(), pipes.begin,
                                    [](const PresmoothingWindow& w, int pipe) { return w.pipe < pipe; });
     for (int p = pipes.begin; p < pipes.end; ++p) {
@@ -435,23 +437,22 @@ struct Simulation::Impl {
       massBalance->measurePipe(p, segment, evaluate);
       relations[2 * p] = segment.startRelation();
       relations[2 * p + 1] = segment.endRelation();
+      recorder->recordPipes(newStep, time, segments, p, p + 1);
     }
   }
-  // After the step, passes that read every pipe or node in a fixed order: the failure check and the
-  // recording (skipped when the check fails, as the run stops there), and the mass balance's sums.
-  void checkAndRecord(double time) {
-    checkFinite(time);
-    recorder->record(step, time, nodeHead, segments);
-  }
 
-  // One step on one thread, the stages in the order of the file's header.
+  // One step on one thread, the stages in the order of the file's header: the recorder's parts as
+  // in the threaded stepping; a failed check leaves the step's row uncounted (recorder.hpp).
   void advanceOneStep() {
     ++step;
     const double time = step * plan.dt;
     const WorkerBlock& all = blocks.front();
+    recorder->prepare(step);
     solveNodes(all, time);
     advancePipes(all.pipes, step);
-    checkAndRecord(time);
+    checkFinite(time);
+    recorder->recordNodes(step, time, nodeHead, 0, static_cast<int>(nodeHead.size()));
+    recorder->finishStep(step, time, segments);
     massBalance->afterStep(balanceEvaluatedAt(step));
   }
 
@@ -483,10 +484,10 @@ struct Simulation::Impl {
       solveNodes(block, time);
       pool->barrier();
       advancePipes(block.pipes, newStep);
-      // Recording and the failure scan of this worker's nodes and pipes, while they are in its
-      // cache: they read the new state only, which no worker writes before the next barrier.
+      // Recording of this worker's share of the nodes (its pipes were recorded as each was
+      // advanced) and the failure scan of its nodes and pipes: they read the new state only,
+      // which no worker writes before the next barrier.
       recorder->recordNodes(newStep, time, nodeHead, block.recordedNodes.begin, block.recordedNodes.end);
-      recorder->recordPipes(newStep, time, segments, block.pipes.begin, block.pipes.end);
       suspects[worker].suspect = failsFastScan(block, newStep);
       pool->barrier();
       if (sumsMass) massBalance->afterStep(balanceEvaluatedAt(newStep));

@@ -169,10 +169,12 @@ TEST(StreamedResults, InlineValveSeriesStreamLikeTheOthers) {
 class CountingSink final : public RecordingSink {
  public:
   std::size_t sampleRows = 0, largestSampleBlock = 0, blocks = 0;
-  std::vector<double> lastTimes;
+  std::vector<double> lastTimes, times, secondNodeHeads;  // every block's times and node 1's heads
   std::map<std::size_t, std::size_t> profileRows;
   void appendSamples(const SampleBlock& block) override {
     sampleRows += block.rows;
+    times.insert(times.end(), block.time(), block.time() + block.rows);
+    if (block.nodes > 1) secondNodeHeads.insert(secondNodeHeads.end(), block.nodeHead(1), block.nodeHead(1) + block.rows);
     largestSampleBlock = std::max(largestSampleBlock, block.rows);
     ++blocks;
     lastTimes.assign(block.time(), block.time() + block.rows);
@@ -312,6 +314,27 @@ TEST(StreamedResults, SamplingIntervalOverrideSetsTheSeriesStride) {
     simulation.run();
     EXPECT_EQ(simulation.recording().time.size(), expectedSamples(simulation.plan().steps, stride)) << interval;
   }
+}
+
+// Rows the in-memory recording took (the initial state, read before streaming began) go back into
+// the recorder's staged rows and blocks, so the streamed series still have every row in order, here
+// with a sample at every step (rows staged in groups of eight, blocks not a multiple of eight).
+TEST(StreamedResults, RowsReadBeforeStreamingAreStreamedInOrder) {
+  NetworkDefinition network = referenceRigWithProfile(0.003);  // 188 steps
+  RunOverrides overrides;
+  overrides.samplingInterval = 1e-9;
+  applyOverrides(network, overrides);
+  Simulation inMemory(network), streamed(network);
+  inMemory.run();
+  ASSERT_EQ(streamed.recording().time.size(), 1u);  // reads the initial row into memory
+  CountingSink sink;
+  streamed.streamRecordingTo(sink);
+  streamed.run();
+  (void)streamed.recording();
+  ASSERT_EQ(sink.sampleRows, inMemory.recording().time.size());
+  EXPECT_EQ(sink.times, inMemory.recording().time);
+  ASSERT_EQ(inMemory.nodeIndex("valve"), 1);
+  EXPECT_EQ(sink.secondNodeHeads, inMemory.recording().nodeHead[1]);
 }
 
 TEST(StreamedResults, StreamingMustStartBeforeTheFirstStep) {
