@@ -43,4 +43,10 @@ class FrictionFactorTable {
   std::vector<double> value_, slope_;
 };
 
+// Quasi-steady friction impedance F = scale · λRe(|Q| d/(Aν)) at every point of a pipe: a table
+// lookup once per point and step (not once per characteristic foot), shared by the MOC and SPH
+// segments. Bit for bit `scale * lookup(values, slopes, |Q| · reynoldsPerFlow)`.
+void quasiSteadyImpedance(int points, double scale, double reynoldsPerFlow, const double* values, const double* slopes,
+                          const double* Q, double* F);
+
 }  // namespace surge

@@ -16,11 +16,6 @@
 
 namespace surge {
 
-// Quasi-steady friction impedance F = scale · λRe(|Q| d/(Aν)) at every point: a table lookup once per
-// point, not once per characteristic foot (shared by both MOC segments).
-void quasiSteadyImpedance(int points, double scale, double reynoldsPerFlow, const double* values, const double* slopes,
-                          const double* Q, double* F);
-
 struct MocSegmentParameters {
   int reaches = 1;
   double impedance = 0.0;  // B, s/m²

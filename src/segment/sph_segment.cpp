@@ -66,6 +66,7 @@ SphSegment::SphSegment(const SphSegmentParameters& parameters, std::unique_ptr<U
     stageHead_ = stage2Head_ = head_;
     stageFlow_ = stage2Flow_ = flow_;
   }
+  if (p.steadyFriction.kind == SteadyFrictionKind::quasi) stageImpedance_.assign(n + 1, 0.0);
 }
 
 // Ends (docs/sph.md §Ends): the characteristic arriving at an end particle at the new level starts
@@ -111,6 +112,17 @@ inline double pairViscousFlux(double left, double right, double linear, double q
 
 // kHalfWidth > 0: K fixed at compile time; kBoundary: neighbours may fall outside 0..N (the K − 1
 // particles next to each end), so each is checked; the interior never checks.
+// Quasi-steady friction with its impedance computed for every particle before the stage
+// (quasiSteadyImpedance, once per stage): the lookup inside the momentum loop kept it scalar.
+struct PointImpedance {
+  const double* values;
+};
+template <class Steady>
+inline double impedanceAt(const Steady& steady, const double* Q, int i) {
+  return steady.impedance(Q[i]);
+}
+inline double impedanceAt(const PointImpedance& steady, const double*, int i) { return steady.values[i]; }
+
 template <class Steady, bool kUnsteady, int kHalfWidth, bool kBoundary>
 SURGE_HOT_LOOP static void momentumKernel(const Steady& steady, int first, int last, int halfWidth, const double* gradientRow,
                            const double* viscosityLinear, const double* viscosityQuadratic, int reaches,
@@ -145,7 +157,7 @@ SURGE_HOT_LOOP static void momentumKernel(const Steady& steady, int first, int l
     double explicitFlow = Q[i] - momentumRate * gradient + viscous;
     if constexpr (kUnsteady) explicitFlow -= unsteadyRate * J[i];
     double next = explicitFlow;
-    if constexpr (!std::is_same_v<Steady, NoSteadyFriction>) next /= 1.0 + frictionFactor * steady.impedance(Q[i]);
+    if constexpr (!std::is_same_v<Steady, NoSteadyFriction>) next /= 1.0 + frictionFactor * impedanceAt(steady, Q, i);
     out[i] = a * base[i] + b * next;
   }
 }
@@ -178,7 +190,7 @@ SURGE_HOT_LOOP static void momentumInterior(const Steady& steady, int first, int
     }
     double next = Q[i] - momentumRate * gradient + viscous;
     if constexpr (kUnsteady) next -= unsteadyRate * J[i];
-    if constexpr (!std::is_same_v<Steady, NoSteadyFriction>) next /= 1.0 + frictionFactor * steady.impedance(Q[i]);
+    if constexpr (!std::is_same_v<Steady, NoSteadyFriction>) next /= 1.0 + frictionFactor * impedanceAt(steady, Q, i);
     if constexpr (kPlain) {
       out[i] = next;
     } else {
@@ -205,6 +217,11 @@ SURGE_HOT_LOOP static void continuityInterior(int first, int last, double w1, do
 template <class Steady, bool kUnsteady>
 void SphSegment::momentumStage(const Steady& steady, const double* H, const double* Q, const double* base, double a,
                                double b, double* out) const {
+  if constexpr (std::is_same_v<Steady, QuasiSteadyFriction>) {
+    quasiSteadyImpedance(parameters_.reaches + 1, steady.scale, steady.reynoldsPerFlow, steady.table->values(),
+                         steady.table->slopes(), Q, stageImpedance_.data());
+    return momentumStage<PointImpedance, kUnsteady>(PointImpedance{stageImpedance_.data()}, H, Q, base, a, b, out);
+  }
   const int n = parameters_.reaches, K = stencils_.halfWidth();
   const double* J = kUnsteady ? unsteadyFriction_->headLoss() : nullptr;
   const double* vl = viscosityLinear_.data();

@@ -83,6 +83,7 @@ class SphSegment final : public PipeSegment {
   std::vector<double> viscosityLinear_, viscosityQuadratic_;  // Δt α c v_k, Δt β h v_k/(kΔx A), k = 1..K
   std::vector<double> head_, flow_, nextHead_, nextFlow_;
   std::vector<double> stageHead_, stageFlow_, stage2Head_, stage2Flow_;  // SSP-RK3 only
+  mutable std::vector<double> stageImpedance_;  // quasi-steady friction only: F at every particle, per stage
 };
 
 }  // namespace surge

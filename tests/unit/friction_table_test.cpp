@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "friction/friction_factor_table.hpp"
-#include "segment/moc_segment.hpp"
 #include "surge/friction.hpp"
 
 namespace surge {
