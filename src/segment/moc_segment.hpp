@@ -34,13 +34,19 @@ class MocSegment final : public PipeSegment {
   // Interior points from the old level into the new buffer, the ends from the node solution, the
   // friction state from the change of flow; then the new level becomes current.
   void advance(const EndState& start, const EndState& end) override;
+  // The envelope update inside the interior kernel: two loads and two stores per point while the
+  // kernel waits on its division, instead of a pass of its own (10 % of the reference run).
+  bool trackEnvelope(double* highest, double* lowest) override {
+    highest_ = highest, lowest_ = lowest;
+    return true;
+  }
 
   const std::vector<double>& heads() const override { return head_; }
   const std::vector<double>& flows() const override { return flow_; }
   const UnsteadyFriction* unsteadyFriction() const override { return unsteadyFriction_.get(); }
 
  private:
-  template <class Steady, bool kUnsteady>
+  template <class Steady, bool kUnsteady, bool kEnvelope>
   void advanceInterior(const Steady& steady);
   double unsteadyLossAt(int point) const {
     return unsteadyFriction_ ? unsteadyFriction_->headLoss()[point] : 0.0;
@@ -50,6 +56,8 @@ class MocSegment final : public PipeSegment {
   std::unique_ptr<UnsteadyFriction> unsteadyFriction_;
   std::vector<double> head_, flow_, nextHead_, nextFlow_;
   std::vector<double> frictionImpedance_;  // quasi-steady only: F at each point of the old level
+  double* highest_ = nullptr;  // trackEnvelope: the running extremes of the heads, or null
+  double* lowest_ = nullptr;
 };
 
 }  // namespace surge

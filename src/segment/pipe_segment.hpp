@@ -30,6 +30,14 @@ class PipeSegment {
   virtual void advance(const EndState& start, const EndState& end) = 0;
   // Optional smoothing of the flow before a step (SPH pre-smoothing); no-op by default.
   virtual void smoothFlow() {}
+  // Asks the segment to keep the running extremes of its heads, highest[i] = max(highest[i], H_i)
+  // and lowest[i] likewise (points() values each, `h > x ? h : x`), as part of every following
+  // step, where its kernel has the new heads in registers. Returns false when it does not, and the
+  // caller updates them after each step (Recorder, the envelopes of results.h5).
+  virtual bool trackEnvelope(double* highest, double* lowest) {
+    (void)highest, (void)lowest;
+    return false;
+  }
 
   virtual const std::vector<double>& heads() const = 0;  // m, at the grid points, start to end
   virtual const std::vector<double>& flows() const = 0;  // m³/s, positive from start to end node

@@ -134,6 +134,7 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
     envelopeDoubles += 2 * padded;
   }
   envelopeStorage_.assign(envelopeDoubles + kDoublesPerLine, 0.0);  // room to start on a line boundary
+  envelopeInSegment_.assign(r.envelopes.size(), 0);
   for (std::size_t k = 0; k < r.envelopes.size(); ++k) {
     double* highest = envelopeBase() + envelopeOffset_[k];
     std::fill(highest, highest + envelopePadded_[k], -INFINITY);
@@ -234,6 +235,7 @@ void Recorder::recordPipes(long step, double time, const std::vector<std::unique
   Recording& r = recording_;
   for (int k = envelopeStart_[begin]; k < envelopeStart_[end]; ++k) {
     const int envelope = envelopeOfPipe_[k];
+    if (envelopeInSegment_[envelope]) continue;
     const std::vector<double>& heads = segments[r.envelopes[envelope].pipe]->heads();
     double* highest = envelopeBase() + envelopeOffset_[envelope];
     updateEnvelope(static_cast<int>(heads.size()), heads.data(), highest, highest + envelopePadded_[envelope]);
@@ -385,6 +387,16 @@ const Recording& Recorder::recording() {
   if (sink_ == &memory_ || finished_) flush();
   copyEnvelopesToRecording();
   return recording_;
+}
+
+void Recorder::attachEnvelopes(const std::vector<std::unique_ptr<PipeSegment>>& segments) {
+  std::vector<char> pipeTracked(segments.size(), 0);
+  for (std::size_t k = 0; k < recording_.envelopes.size(); ++k) {
+    const int pipe = recording_.envelopes[k].pipe;
+    if (pipeTracked[pipe]) continue;  // a pipe listed twice: its segment keeps the first only
+    double* highest = envelopeBase() + envelopeOffset_[k];
+    envelopeInSegment_[k] = pipeTracked[pipe] = segments[pipe]->trackEnvelope(highest, highest + envelopePadded_[k]);
+  }
 }
 
 double* Recorder::envelopeBase() {

@@ -47,6 +47,9 @@ class Recorder {
   void recordNodes(long step, double time, const std::vector<double>& nodeHead, int begin, int end);
   void recordPipes(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments, int begin, int end);
   void finishStep(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments);
+  // Lets each segment that can keep its pipe's envelope inside its own step (PipeSegment::
+  // trackEnvelope); the others are updated by recordPipes. Call after recording step 0.
+  void attachEnvelopes(const std::vector<std::unique_ptr<PipeSegment>>& segments);
   // Hands the buffered rows on to the sink.
   void flush();
   // Buffered rows go to `sink` from now on, with the rows memory received so far (at most one block;
@@ -96,6 +99,7 @@ class Recorder {
   // 18 % of the reference run). Copied to the Recording whenever it is read.
   std::vector<double> envelopeStorage_;
   std::vector<std::size_t> envelopeOffset_, envelopePadded_;  // [envelope], in doubles
+  std::vector<char> envelopeInSegment_;  // [envelope]: its segment updates it (attachEnvelopes)
   double* envelopeBase();
   void copyEnvelopesToRecording();
   bool samplesAt(long step) const { return step % recording_.sampleStride == 0 || step == lastStep_; }

@@ -101,6 +101,7 @@ struct Simulation::Impl {
     }
     massBalance = std::make_unique<MassBalance>(std::move(storage), segments, plan.dt);
     recorder->record(0, 0.0, nodeHead, segments);
+    recorder->attachEnvelopes(segments);  // after step 0, whose heads the recorder took itself
     for (std::size_t p = 0; p < segments.size(); ++p) {  // the first step's; each step forms the next's
       relations[2 * p] = segments[p]->startRelation();
       relations[2 * p + 1] = segments[p]->endRelation();

@@ -337,6 +337,39 @@ TEST(StreamedResults, RowsReadBeforeStreamingAreStreamedInOrder) {
   EXPECT_EQ(sink.secondNodeHeads, inMemory.recording().nodeHead[1]);
 }
 
+// An envelope is the extreme over every step, not over the samples: against the full history of the
+// same run, exactly, at every point, for an MOC pipe (whose kernel keeps its envelope) and for an SPH
+// pipe (the recorder keeps it), through a closure and the reflections after it.
+TEST(StreamedResults, EnvelopesAreTheExtremesOfEveryStep) {
+  for (const SolverKind solver : {SolverKind::moc, SolverKind::sph}) {
+    NetworkDefinition network = referenceRigWithProfile(0.35);
+    RunOverrides overrides;
+    overrides.recordAll = true;
+    overrides.solver = solver;
+    overrides.dx = 0.1;  // 152 reaches: a full history of 4 400 rows, 11 MB
+    applyOverrides(network, overrides);
+    Simulation simulation(network);
+    simulation.run();
+    const Recording& recording = simulation.recording();
+    ASSERT_EQ(recording.envelopes.size(), 1u);
+    const Recording::Envelope& envelope = recording.envelopes[0];
+    const Recording::Profile& profile = recording.profiles[0];
+    const std::size_t points = profile.position.size(), rows = profile.time.size();
+    ASSERT_EQ(rows, static_cast<std::size_t>(simulation.plan().steps + 1));
+    ASSERT_EQ(envelope.headMax.size(), points);
+    for (std::size_t i = 0; i < points; ++i) {
+      double highest = -INFINITY, lowest = INFINITY;
+      for (std::size_t row = 0; row < rows; ++row) {
+        highest = std::max(highest, profile.head[row * points + i]);
+        lowest = std::min(lowest, profile.head[row * points + i]);
+      }
+      EXPECT_EQ(envelope.headMax[i], highest) << solverName(solver) << " point " << i;
+      EXPECT_EQ(envelope.headMin[i], lowest) << solverName(solver) << " point " << i;
+    }
+    EXPECT_GT(envelope.headMax[points - 1], envelope.headMax[0] + 10.0);  // the closure's surge reached the valve end
+  }
+}
+
 TEST(StreamedResults, StreamingMustStartBeforeTheFirstStep) {
   Simulation simulation(referenceRigWithProfile(0.01));
   simulation.step();
