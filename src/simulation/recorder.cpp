@@ -217,14 +217,15 @@ void Recorder::prepare(long step) {
   // A full block is handed on when the next row needs its space, so the last block, full or not,
   // goes by recording() or flush() after the run: a run's stepping time (wall_seconds) does not
   // include writing it, and a run that fits one block (most do) writes its file after the stepping.
-  if (profilesAt(step) && profileRows_ == recording_.profileRowsPerBlock) flushProfiles();
-  if (samplesAt(step) && sampleRows_ == recording_.sampleRowsPerBlock) flushSamples();
+  if (step != preparedStep_) preparedStep_ = step, preparedSamples_ = samplesAt(step), preparedProfiles_ = profilesAt(step);
+  if (preparedProfiles_ && profileRows_ == recording_.profileRowsPerBlock) flushProfiles();
+  if (preparedSamples_ && sampleRows_ == recording_.sampleRowsPerBlock) flushSamples();
 }
 
 void Recorder::recordNodes(long step, double time, const std::vector<double>& nodeHead, int begin, int end) {
   Recording& r = recording_;
   for (int n = begin; n < end; ++n) updateExtremes(r.nodeExtremes[n], nodeHead[n], time);
-  if (!samplesAt(step)) return;
+  if (!samplesNow(step)) return;
   double* row = stagedRow() + 1;  // series 1 + n: node n
   for (int n = begin; n < end; ++n) row[n] = nodeHead[n];
   if (completesStagedRows()) moveStagedRows(1 + begin, 1 + end);
@@ -240,7 +241,7 @@ void Recorder::recordPipes(long step, double time, const std::vector<std::unique
     double* highest = envelopeBase() + envelopeOffset_[envelope];
     updateEnvelope(static_cast<int>(heads.size()), heads.data(), highest, highest + envelopePadded_[envelope]);
   }
-  if (profilesAt(step)) {
+  if (profilesNow(step)) {
     for (int k = profileStart_[begin]; k < profileStart_[end]; ++k) {
       const int profile = profileOfPipe_[k];
       const PipeSegment& segment = *segments[r.profiles[profile].pipe];
@@ -251,7 +252,7 @@ void Recorder::recordPipes(long step, double time, const std::vector<std::unique
       std::memcpy(buffer.flow.data() + profileRows_ * points, segment.flows().data(), points * sizeof(double));
     }
   }
-  if (!samplesAt(step)) return;
+  if (!samplesNow(step)) return;
   const std::size_t first = 1 + r.nodeHead.size() + 4 * static_cast<std::size_t>(begin);  // pipe `begin`'s first series
   double* row = stagedRow() + first;
   for (int p = begin; p < end; ++p, row += 4) {
@@ -269,8 +270,8 @@ void Recorder::finishStep(long step, double time, const std::vector<std::unique_
     updateExtremes(valve.downstreamExtremes, downstreamHeadOf(valve, segments), time);
   }
   finished_ = finished_ || step == lastStep_;
-  if (profilesAt(step)) ++profileRows_;
-  if (!samplesAt(step)) return;
+  if (profilesNow(step)) ++profileRows_;
+  if (!samplesNow(step)) return;
   double* staged = stagedRow();
   staged[0] = time;
   const std::size_t first = 1 + r.nodeHead.size() + 4 * r.pipeEnds.size();  // the probes' first series

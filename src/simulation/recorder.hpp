@@ -102,6 +102,13 @@ class Recorder {
   std::vector<char> envelopeInSegment_;  // [envelope]: its segment updates it (attachEnvelopes)
   double* envelopeBase();
   void copyEnvelopesToRecording();
+  // Whether `step` records a sample row (a profile row): decided once by prepare() for the step it
+  // prepares, since the parts of every step ask again and an integer remainder costs as much as the
+  // rest of the recording of a one-pipe network (11 % of the reference rig sampled every step).
+  long preparedStep_ = -1;
+  bool preparedSamples_ = false, preparedProfiles_ = false;
+  bool samplesNow(long step) const { return step == preparedStep_ ? preparedSamples_ : samplesAt(step); }
+  bool profilesNow(long step) const { return step == preparedStep_ ? preparedProfiles_ : profilesAt(step); }
   bool samplesAt(long step) const { return step % recording_.sampleStride == 0 || step == lastStep_; }
   bool profilesAt(long step) const {
     return !recording_.profiles.empty() && (step % recording_.profiles.front().stride == 0 || step == lastStep_);

@@ -94,6 +94,8 @@ struct Simulation::Impl {
     nodeHead = steady.nodeHead;
     headBound = runawayHeadBound();
     recorder = std::make_unique<Recorder>(network, plan);
+    const long sampleStride = recorder->sampleStride();
+    balanceStride = sampleStride * ((kMinimumBalanceStride + sampleStride - 1) / sampleStride);
     std::vector<double> storage;  // g A Δx / c² per pipe: stored volume per metre of head and reach
     for (std::size_t p = 0; p < network.pipes.size(); ++p) {
       const double d = network.pipes[p].diameter, c = plan.pipes[p].waveSpeed;
@@ -410,22 +412,18 @@ struct Simulation::Impl {
     }
   }
   // The mass balance compares stored volumes at every sampled step that is a multiple of
-  // balanceStride() and at the last one. Summing the stored volume is a pass over every grid
+  // balanceStride and at the last one. Summing the stored volume is a pass over every grid
   // point, so at every step it cost as much as the envelope (9 % of the reference run when the
   // series were sampled every step); every 16 steps or more it is below 1 %.
   static constexpr long kMinimumBalanceStride = 16;
-  long balanceStride() const {
-    const long stride = recorder->sampleStride();
-    return stride * ((kMinimumBalanceStride + stride - 1) / stride);
-  }
-  bool balanceEvaluatedAt(long newStep) const { return newStep % balanceStride() == 0 || newStep == plan.steps; }
+  long balanceStride = 1;  // set once the recorder's sampling stride is known
+  bool balanceEvaluatedAt(long newStep) const { return newStep % balanceStride == 0 || newStep == plan.steps; }
   // The pipe stage, in one pass per pipe while its data is in cache: advance the interior, apply the
   // pipe's pre-smoothing windows (in their listed order), measure it for the mass balance, form its
   // end relations for the next step's node solves (they depend only on its new state), and record
   // it (envelope, profile, its four end series). `newStep` is the new time level; `presmoothing` is
   // ordered by pipe (partitionWork).
-  void advancePipes(IndexRange pipes, long newStep) {
-    const bool evaluate = balanceEvaluatedAt(newStep);
+  void advancePipes(IndexRange pipes, long newStep, bool evaluate) {
     const double time = newStep * plan.dt;
     auto window = std::lower_bound(presmoothing.begin(), presmoothing.end(), pipes.begin,
                                    [](const PresmoothingWindow& w, int pipe) { return w.pipe < pipe; });
@@ -450,11 +448,12 @@ struct Simulation::Impl {
     const WorkerBlock& all = blocks.front();
     recorder->prepare(step);
     solveNodes(all, time);
-    advancePipes(all.pipes, step);
+    const bool evaluate = balanceEvaluatedAt(step);
+    advancePipes(all.pipes, step, evaluate);
     checkFinite(time);
     recorder->recordNodes(step, time, nodeHead, 0, static_cast<int>(nodeHead.size()));
     recorder->finishStep(step, time, segments);
-    massBalance->afterStep(balanceEvaluatedAt(step));
+    massBalance->afterStep(evaluate);
   }
 
   // Steps up to `lastStep` on the pool, every worker looping over the steps of one task, three
@@ -484,14 +483,15 @@ struct Simulation::Impl {
       const double time = newStep * plan.dt;
       solveNodes(block, time);
       pool->barrier();
-      advancePipes(block.pipes, newStep);
+      const bool evaluate = balanceEvaluatedAt(newStep);
+      advancePipes(block.pipes, newStep, evaluate);
       // Recording of this worker's share of the nodes (its pipes were recorded as each was
       // advanced) and the failure scan of its nodes and pipes: they read the new state only,
       // which no worker writes before the next barrier.
       recorder->recordNodes(newStep, time, nodeHead, block.recordedNodes.begin, block.recordedNodes.end);
       suspects[worker].suspect = failsFastScan(block, newStep);
       pool->barrier();
-      if (sumsMass) massBalance->afterStep(balanceEvaluatedAt(newStep));
+      if (sumsMass) massBalance->afterStep(evaluate);
       if (worker == 0) {
         step = newStep;
         try {
