@@ -256,10 +256,12 @@ void Recorder::recordPipes(long step, double time, const std::vector<std::unique
   const std::size_t first = 1 + r.nodeHead.size() + 4 * static_cast<std::size_t>(begin);  // pipe `begin`'s first series
   double* row = stagedRow() + first;
   for (int p = begin; p < end; ++p, row += 4) {
-    row[SampleBlock::flowStart] = segments[p]->startFlow();
-    row[SampleBlock::flowEnd] = segments[p]->endFlow();
-    row[SampleBlock::headStart] = segments[p]->startHead();
-    row[SampleBlock::headEnd] = segments[p]->endHead();
+    const std::vector<double>& heads = segments[p]->heads();  // one virtual call each, not four
+    const std::vector<double>& flows = segments[p]->flows();
+    row[SampleBlock::flowStart] = flows.front();
+    row[SampleBlock::flowEnd] = flows.back();
+    row[SampleBlock::headStart] = heads.front();
+    row[SampleBlock::headEnd] = heads.back();
   }
   if (completesStagedRows()) moveStagedRows(first, first + 4 * static_cast<std::size_t>(end - begin));
 }

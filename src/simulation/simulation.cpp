@@ -443,10 +443,10 @@ struct Simulation::Impl {
   // One step on one thread, the stages in the order of the file's header: the recorder's parts as
   // in the threaded stepping; a failed check leaves the step's row uncounted (recorder.hpp).
   void advanceOneStep() {
+    recorder->prepare(step + 1);  // may hand a block on, and throw: before the step is counted
     ++step;
     const double time = step * plan.dt;
     const WorkerBlock& all = blocks.front();
-    recorder->prepare(step);
     solveNodes(all, time);
     const bool evaluate = balanceEvaluatedAt(step);
     advancePipes(all.pipes, step, evaluate);
