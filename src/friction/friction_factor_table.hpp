@@ -31,7 +31,7 @@ class FrictionFactorTable {
   const double* slopes() const { return slope_.data(); }
   double relativeRoughness() const { return relativeRoughness_; }
 
-  // The bucket layout, for vector versions of lookup (segment/moc_segment.cpp).
+  // The bucket layout, for vector versions of lookup (quasiSteadyImpedance).
   static constexpr int kMantissaBits = 7;
   static constexpr int kShift = 52 - kMantissaBits;
   static constexpr int kOctaves = 34;  // Re from 1 to 2^34 ≈ 1.7e10

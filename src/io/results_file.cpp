@@ -186,9 +186,7 @@ ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path, 
   cache.initial_size = std::size_t{1} << 20;
   cache.min_size = std::size_t{1} << 20;
   cache.max_size = std::size_t{4} << 20;
-  if (getenv("SURGE_CACHE_MB")) { cache.max_size = std::size_t(atoi(getenv("SURGE_CACHE_MB"))) << 20; }
   H5Pset_mdc_config(access.getId(), &cache);
-  if (getenv("SURGE_LIBVER")) H5Pset_libver_bounds(access.getId(), H5F_LIBVER_V18, H5F_LIBVER_LATEST);
   file = H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
   datasets_->descriptor = open(path.c_str(), O_WRONLY | O_CLOEXEC);
   if (datasets_->descriptor < 0) throw H5::FileIException("open", std::string("cannot open for writing: ") + std::strerror(errno));

@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-
 namespace surge {
 
 MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<UnsteadyFriction> unsteadyFriction,

@@ -3,7 +3,6 @@
 #include "surge/simulation.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <map>
@@ -520,11 +519,8 @@ struct Simulation::Impl {
     if (!heads.finite || heads.largest > headBound) return true;
     if (newStep % kPipeScanInterval != 0 && newStep != plan.steps) return false;
     for (int p = block.pipes.begin; p < block.pipes.end; ++p) {
-      const std::vector<double>& flows = segments[p]->flows();
-      const std::vector<double>& pipeHeads = segments[p]->heads();
-      const ScanResult flow = scanValues(flows.data(), flows.size());
-      const ScanResult head = scanValues(pipeHeads.data(), pipeHeads.size());
-      if (!flow.finite || !head.finite || head.largest > headBound) return true;
+      const ScanResult scan = scanPipe(p);
+      if (!scan.finite || scan.largest > headBound) return true;  // worstPipe() would name it
     }
     return false;
   }
@@ -595,14 +591,19 @@ struct Simulation::Impl {
     int worst = -1;
     double worstHead = headBound;
     for (std::size_t p = 0; p < segments.size(); ++p) {
-      const std::vector<double>& flows = segments[p]->flows();
-      const std::vector<double>& heads = segments[p]->heads();
-      const ScanResult flow = scanValues(flows.data(), flows.size());
-      const ScanResult head = scanValues(heads.data(), heads.size());
-      if (!flow.finite || !head.finite) return static_cast<int>(p);
-      if (head.largest > worstHead) worstHead = head.largest, worst = static_cast<int>(p);
+      const ScanResult scan = scanPipe(p);
+      if (!scan.finite) return static_cast<int>(p);
+      if (scan.largest > worstHead) worstHead = scan.largest, worst = static_cast<int>(p);
     }
     return worst;
+  }
+  // Whether every head and flow of pipe p is finite, and its largest |head|.
+  ScanResult scanPipe(std::size_t p) const {
+    const std::vector<double>& flows = segments[p]->flows();
+    const std::vector<double>& heads = segments[p]->heads();
+    const ScanResult flow = scanValues(flows.data(), flows.size());
+    const ScanResult head = scanValues(heads.data(), heads.size());
+    return {flow.finite && head.finite, head.largest};
   }
 
   static std::string describeHead(double head, double bound) {
@@ -644,7 +645,7 @@ Simulation::Simulation(NetworkDefinition network) : impl_(std::make_unique<Impl>
 Simulation::~Simulation() = default;
 
 void Simulation::run(const std::function<void(long, long)>& progress) {
-  const auto begin = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   const long steps = impl_->plan.steps;
   const long reportEvery = std::max(1L, steps / 200);
   if (impl_->pool) {
@@ -656,7 +657,7 @@ void Simulation::run(const std::function<void(long, long)>& progress) {
     }
   }
   if (progress) progress(steps, steps);
-  impl_->wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  impl_->wallSeconds = stopwatch.seconds();
   impl_->noteStage("stepping", impl_->wallSeconds);
 }
 
