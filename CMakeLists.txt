@@ -12,7 +12,7 @@ endif()
 option(SURGE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SURGE_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
 option(SURGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(SURGE_VECTOR_CLONES "Compile the hot loops also for AVX2, chosen at load time (bitwise-identical results)" ON)
+option(SURGE_VECTOR_CLONES "Compile the hot loops also for AVX2 and AVX-512, chosen at load time (bitwise-identical results; the MOC interior has its versions on x86-64 either way)" ON)
 option(SURGE_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 # A statically linked `surge` starts in ~3 ms instead of ~25 ms: Debian's shared HDF5 pulls in libcurl and
 # some 35 libraries behind it (TLS, Kerberos, LDAP) that the dynamic loader must map and relocate at
@@ -64,6 +64,7 @@ add_library(surge
   src/friction/direct_convolution.cpp
   src/steady/steady_state.cpp
   src/node/valve_maneuver.cpp
+  src/segment/moc_interior_kernel.cpp
   src/segment/moc_segment.cpp
   src/segment/moc_interpolating_segment.cpp
   src/segment/sph_kernel.cpp

@@ -11,6 +11,7 @@
 
 #include "friction/steady_friction.hpp"
 #include "friction/unsteady_friction.hpp"
+#include "segment/moc_interior_kernel.hpp"
 #include "segment/pipe_segment.hpp"
 #include "surge/end_relation.hpp"
 
@@ -38,6 +39,7 @@ class MocSegment final : public PipeSegment {
   // kernel waits on its division, instead of a pass of its own (10 % of the reference run).
   bool trackEnvelope(double* highest, double* lowest) override {
     highest_ = highest, lowest_ = lowest;
+    chooseInteriorKernel();
     return true;
   }
 
@@ -46,8 +48,8 @@ class MocSegment final : public PipeSegment {
   const UnsteadyFriction* unsteadyFriction() const override { return unsteadyFriction_.get(); }
 
  private:
-  template <class Steady, bool kUnsteady, bool kEnvelope>
-  void advanceInterior(const Steady& steady);
+  // The interior kernel for this pipe's friction and envelope, on the widest instruction set.
+  void chooseInteriorKernel();
   double unsteadyLossAt(int point) const {
     return unsteadyFriction_ ? unsteadyFriction_->headLoss()[point] : 0.0;
   }
@@ -58,6 +60,7 @@ class MocSegment final : public PipeSegment {
   std::vector<double> frictionImpedance_;  // quasi-steady only: F at each point of the old level
   double* highest_ = nullptr;  // trackEnvelope: the running extremes of the heads, or null
   double* lowest_ = nullptr;
+  MocInteriorKernel interior_ = nullptr;
 };
 
 }  // namespace surge

@@ -1,0 +1,28 @@
+// The MOC interior update of one step (every point but the two ends), compiled once per instruction
+// set and chosen at run time. All versions round every operation the same way, so which one runs
+// changes the speed, never the bits (tests/unit/moc_interior_kernel_test.cpp).
+#pragma once
+
+namespace surge {
+
+// Baseline x86-64 (or the target's own), AVX2 with FMA, AVX-512.
+enum class InstructionSet { baseline, avx2Fma, avx512 };
+
+// Whether `set` was compiled in (x86-64 with GCC or Clang) and this processor has it.
+bool instructionSetAvailable(InstructionSet set);
+// The widest available set.
+InstructionSet widestInstructionSet();
+
+// How the steady friction enters: none; frozen law R|Q| + R_lin evaluated at each foot; impedance per
+// point precomputed in F (quasi-steady).
+enum class MocSteadyFriction { none, frozen, perPoint };
+
+// n reaches, points 0…n; writes Hn, Qn at points 1…n−1. J (unsteady head loss per point) may be null
+// unless `unsteady`; F only for perPoint; highest/lowest (the running envelope) only for `envelope`.
+using MocInteriorKernel = void (*)(int n, double B, double quadratic, double linear, const double* H, const double* Q,
+                                   const double* J, const double* F, double* Hn, double* Qn, double* highest,
+                                   double* lowest);
+
+MocInteriorKernel mocInteriorKernel(MocSteadyFriction friction, bool unsteady, bool envelope, InstructionSet set);
+
+}  // namespace surge
