@@ -36,6 +36,12 @@ SURGE_HOT_LOOP void quasiSteadyImpedancePortable(int points, double scale, doubl
 }
 
 #if defined(SURGE_VECTOR_CLONES) && defined(__x86_64__) && defined(__GNUC__)
+// GCC 12 reports the intrinsics' own _mm512_undefined_* results as "may be used uninitialized" when
+// they are inlined into this function (a known false positive of avx512fintrin.h): nothing here is.
+#if !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 // The same lookup with AVX-512 gathers. GCC does not use gather instructions for the portable
 // loop: it extracts each lane's index and loads it alone, which took 1.9 ns per point on an Intel
 // Xeon (docs/performance.md §Kernels). Each operation is the portable loop's, in its order (the
@@ -61,6 +67,9 @@ __attribute__((target("avx512f"))) void quasiSteadyImpedanceAvx512(int points, d
   }
   for (; i < points; ++i) F[i] = scale * Table::lookup(values, slopes, std::abs(Q[i]) * reynoldsPerFlow);
 }
+#if !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #endif
 
 }  // namespace
