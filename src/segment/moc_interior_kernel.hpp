@@ -1,6 +1,9 @@
 // The MOC interior update of one step (every point but the two ends), compiled once per instruction
-// set and chosen at run time. All versions round every operation the same way, so which one runs
-// changes the speed, never the bits (tests/unit/moc_interior_kernel_test.cpp).
+// set and chosen at run time. The versions that fuse their multiply-adds (AVX2 + FMA, AVX-512, and
+// the baseline where the target has a fast FMA, as aarch64) round every operation the same way, so
+// which one runs changes the speed, never the bits. The unfused baseline of x86-64 processors
+// without FMA rounds each multiply-add twice: the same scheme, results within a few units in the
+// last place per step (tests/unit/moc_interior_kernel_test.cpp).
 #pragma once
 
 namespace surge {
@@ -12,13 +15,16 @@ enum class InstructionSet { baseline, avx2Fma, avx512 };
 bool instructionSetAvailable(InstructionSet set);
 // The widest available set.
 InstructionSet widestInstructionSet();
+// Whether the version for `set` rounds a·b + c once (std::fma) or twice.
+bool fusesMultiplyAdds(InstructionSet set);
 
 // How the steady friction enters: none; frozen law R|Q| + R_lin evaluated at each foot; impedance per
 // point precomputed in F (quasi-steady).
 enum class MocSteadyFriction { none, frozen, perPoint };
 
-// n reaches, points 0…n; writes Hn, Qn at points 1…n−1. J (unsteady head loss per point) may be null
-// unless `unsteady`; F only for perPoint; highest/lowest (the running envelope) only for `envelope`.
+// n reaches, points 0…n; writes Hn, Qn at points 1…n−1 and nothing else. J (unsteady head loss per
+// point) may be null unless `unsteady`; F only for perPoint; highest/lowest (the running envelope,
+// updated at 1…n−1) only for `envelope`. No output array may overlap an input (they are __restrict).
 using MocInteriorKernel = void (*)(int n, double B, double quadratic, double linear, const double* H, const double* Q,
                                    const double* J, const double* F, double* Hn, double* Qn, double* highest,
                                    double* lowest);

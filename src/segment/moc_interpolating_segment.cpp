@@ -39,7 +39,7 @@ namespace {
 
 // The interior points of one step: kSteadyKind 0 no steady friction, 1 frozen law F = R|Q| + R_lin at
 // the interpolated foot flow, 2 precomputed F per point interpolated to the foot. One compiled
-// instance per friction variant, no branch inside (SURGE_HOT_LOOP as the Courant-1 kernel).
+// instance per friction variant, no branch inside, vector clones by SURGE_HOT_LOOP.
 template <int kSteadyKind>
 SURGE_HOT_LOOP void mocInterpolatedInterior(int n, double B, double courant, double quadratic, double linear,
                                             const double* __restrict H, const double* __restrict Q,

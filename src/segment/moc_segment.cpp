@@ -36,10 +36,14 @@ EndRelation MocSegment::endRelation() const {
 }
 
 void MocSegment::chooseInteriorKernel() {
-  static const MocSteadyFriction byKind[] = {MocSteadyFriction::none, MocSteadyFriction::frozen,
-                                             MocSteadyFriction::perPoint};
-  interior_ = mocInteriorKernel(byKind[static_cast<int>(parameters_.steadyFriction.kind)], unsteadyFriction_ != nullptr,
-                                highest_ != nullptr, widestInstructionSet());
+  MocSteadyFriction friction = MocSteadyFriction::none;
+  switch (parameters_.steadyFriction.kind) {
+    case SteadyFrictionKind::none: friction = MocSteadyFriction::none; break;
+    case SteadyFrictionKind::frozen: friction = MocSteadyFriction::frozen; break;
+    case SteadyFrictionKind::quasi: friction = MocSteadyFriction::perPoint; break;
+  }
+  interior_ = mocInteriorKernel(friction, unsteadyFriction_ != nullptr, highest_ != nullptr && lowest_ != nullptr,
+                                widestInstructionSet());
 }
 
 void MocSegment::advance(const EndState& start, const EndState& end) {

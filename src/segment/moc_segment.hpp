@@ -35,8 +35,9 @@ class MocSegment final : public PipeSegment {
   // Interior points from the old level into the new buffer, the ends from the node solution, the
   // friction state from the change of flow; then the new level becomes current.
   void advance(const EndState& start, const EndState& end) override;
-  // The envelope update inside the interior kernel: two loads and two stores per point while the
-  // kernel waits on its division, instead of a pass of its own (10 % of the reference run).
+  // The envelope update inside the interior kernel: two loads, a max, a min and two stores per point
+  // while the pipe is in registers and L1, instead of a pass of its own over the heads (a pass cost
+  // 18 % of the reference run; inside the kernel about a quarter of the kernel, docs/performance.md).
   bool trackEnvelope(double* highest, double* lowest) override {
     highest_ = highest, lowest_ = lowest;
     chooseInteriorKernel();

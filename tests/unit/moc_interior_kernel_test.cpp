@@ -1,5 +1,6 @@
-// The MOC interior kernel's versions per instruction set against each other (bit for bit) and
-// against the textbook quotient Q_P = (C_P − C_M)/(B_P + B_M) evaluated in long double.
+// The MOC interior kernel's versions per instruction set: the fused ones against each other (bit for
+// bit), every one against the textbook quotient Q_P = (C_P − C_M)/(B_P + B_M) evaluated in long
+// double, and what each writes (points 1…n−1 only, the envelope as the running extremes).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,8 +19,9 @@ struct KernelCase {
   std::vector<double> head, flow, loss, impedance, nextHead, nextFlow, highest, lowest;
 };
 
-// A pipe state with both flow directions, heads of either sign of slope and friction far from small
-// (R|Q| up to 3B), so that every branch of the arithmetic is exercised.
+// A pipe state with both flow directions and heads sloping either way; the friction impedance is up to
+// 0.3 B for the frozen law (R|Q| with R = 1.2e9 s²/m⁵, |Q| ≤ 1e-4 m³/s) and up to 2 B per point, so
+// that friction is far from negligible in the quotient.
 KernelCase makeCase(int reaches, unsigned seed) {
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -30,14 +32,17 @@ KernelCase makeCase(int reaches, unsigned seed) {
     c.loss.push_back(0.01 * unit(random));
     c.impedance.push_back(4e5 * (1.0 + unit(random)));
   }
+  // Sentinels: the kernel must leave points 0 and n of the new level alone.
   c.nextHead.assign(reaches + 1, -1.0);
   c.nextFlow.assign(reaches + 1, -1.0);
-  c.highest.assign(reaches + 1, 55.0);
-  c.lowest.assign(reaches + 1, 45.0);
+  for (int i = 0; i <= reaches; ++i) {
+    c.highest.push_back(50.0 + 5.0 * unit(random));
+    c.lowest.push_back(50.0 - 5.0 * unit(random));
+  }
   return c;
 }
 
-constexpr double kImpedance = 4.06e5, kQuadratic = 1.2e9, kLinear = 3e3;  // s/m², s/m⁵, s/m²
+constexpr double kImpedance = 4.06e5, kQuadratic = 1.2e9, kLinear = 3e3;  // B (s/m²), R (s²/m⁵), R_lin (s/m²)
 
 void run(MocInteriorKernel kernel, KernelCase& c, bool unsteady) {
   kernel(static_cast<int>(c.head.size()) - 1, kImpedance, kQuadratic, kLinear, c.head.data(), c.flow.data(),
@@ -50,68 +55,102 @@ bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 const MocSteadyFriction kFrictions[] = {MocSteadyFriction::none, MocSteadyFriction::frozen, MocSteadyFriction::perPoint};
+const InstructionSet kSets[] = {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512};
 
-TEST(MocInteriorKernel, EveryInstructionSetGivesTheBaselineBits) {
-  int compared = 0;
-  for (const InstructionSet set : {InstructionSet::avx2Fma, InstructionSet::avx512}) {
-    if (!instructionSetAvailable(set)) continue;
+// Interiors of 0 to 39 points (every remainder of the 16-point blocks, with 0, 1 and 2 blocks), and
+// 759 and 760 (the rig's 761 reaches).
+std::vector<int> reachCounts() {
+  std::vector<int> counts;
+  for (int reaches = 1; reaches <= 40; ++reaches) counts.push_back(reaches);
+  counts.push_back(760);
+  counts.push_back(761);
+  return counts;
+}
+
+std::string describe(InstructionSet set, MocSteadyFriction friction, bool unsteady, bool envelope, int reaches) {
+  return "set " + std::to_string(static_cast<int>(set)) + ", friction " + std::to_string(static_cast<int>(friction)) +
+         ", unsteady " + std::to_string(unsteady) + ", envelope " + std::to_string(envelope) + ", reaches " +
+         std::to_string(reaches);
+}
+
+TEST(MocInteriorKernel, EveryFusedVersionGivesTheSameBits) {
+  std::vector<InstructionSet> fused;
+  for (const InstructionSet set : kSets) {
+    if (instructionSetAvailable(set) && fusesMultiplyAdds(set)) fused.push_back(set);
+  }
+  if (fused.size() < 2) GTEST_SKIP() << "fewer than two fused versions on this build or processor";
+  for (std::size_t v = 1; v < fused.size(); ++v) {
     for (const MocSteadyFriction friction : kFrictions) {
       for (const bool unsteady : {false, true}) {
         for (const bool envelope : {false, true}) {
-          // Short and long pipes, odd and even interiors, tails of every vector remainder.
-          for (const int reaches : {1, 2, 3, 4, 5, 16, 17, 33, 760, 761}) {
+          for (const int reaches : reachCounts()) {
             KernelCase expected = makeCase(reaches, 7u + static_cast<unsigned>(reaches));
             KernelCase actual = expected;
-            run(mocInteriorKernel(friction, unsteady, envelope, InstructionSet::baseline), expected, unsteady);
-            run(mocInteriorKernel(friction, unsteady, envelope, set), actual, unsteady);
-            const std::string where = "set " + std::to_string(static_cast<int>(set)) + ", friction " +
-                                      std::to_string(static_cast<int>(friction)) + ", unsteady " +
-                                      std::to_string(unsteady) + ", envelope " + std::to_string(envelope) +
-                                      ", reaches " + std::to_string(reaches);
+            run(mocInteriorKernel(friction, unsteady, envelope, fused[0]), expected, unsteady);
+            run(mocInteriorKernel(friction, unsteady, envelope, fused[v]), actual, unsteady);
+            const std::string where = describe(fused[v], friction, unsteady, envelope, reaches);
             EXPECT_TRUE(sameBits(expected.nextHead, actual.nextHead)) << where;
             EXPECT_TRUE(sameBits(expected.nextFlow, actual.nextFlow)) << where;
             EXPECT_TRUE(sameBits(expected.highest, actual.highest)) << where;
             EXPECT_TRUE(sameBits(expected.lowest, actual.lowest)) << where;
-            ++compared;
           }
         }
       }
     }
   }
-  if (compared == 0) GTEST_SKIP() << "only the baseline version is available on this build or processor";
 }
 
-// The shared division (two points, one reciprocal) rounds four times where a division rounds once.
-// The flow must still be the characteristic quotient to rounding: with ε = 2⁻⁵³, C_P and C_M carry an
-// absolute error of a few ε(|C_P| + |C_M|), which the quotient scales by 1/D, and each of the ≤ 4
-// roundings of the quotient adds ε|Q_P|. So |Q − Q_exact| ≤ k ε (|C_P| + |C_M|)/D + |Q_exact|), and
-// the head C_P − B_P Q_P within k ε (|C_P| + B_P × that scale); k = 8 counts every rounding once.
-TEST(MocInteriorKernel, FlowIsTheCharacteristicQuotientToRounding) {
+// Every available version against the quotient in long double. With ε = 2⁻⁵³, first-order error
+// counts (unfused, the larger): C_P and C_M carry up to 3 roundings each, so N = C_P − C_M is off by
+// ≤ 4ε(|C_P| + |C_M|); D = B_P + B_M by ≤ 4ε relative; the shared division rounds 4 times (D_k cancels
+// to first order). So |Q − Q_exact| ≤ ε (4 (|C_P| + |C_M|)/D + 8 |Q|) ≤ 8 ε·scale with
+// scale = (|C_P| + |C_M|)/D + |Q|; the head C_P − B_P Q adds C_P's 3ε|C_P|, B_P times the flow error,
+// B_P's own 3ε and two roundings: ≤ 13 ε (|C_P| + B_P·scale). The bounds are those counts plus one
+// unit for second-order terms; a fused version's counts are lower (7 and 10). The test also checks
+// what the kernel writes: points 0 and n never, the envelope as the extremes of old and new.
+TEST(MocInteriorKernel, EveryVersionIsTheCharacteristicQuotientToRounding) {
   const double epsilon = std::ldexp(1.0, -53);
-  for (const MocSteadyFriction friction : {MocSteadyFriction::frozen, MocSteadyFriction::perPoint}) {
-    for (const int reaches : {2, 3, 760, 761}) {
-      KernelCase c = makeCase(reaches, 11u);
-      run(mocInteriorKernel(friction, true, true, widestInstructionSet()), c, true);
-      double worstFlow = 0.0, worstHead = 0.0;  // in units of ε times the scale
-      for (int i = 1; i < reaches; ++i) {
-        using Long = long double;
-        auto footImpedance = [&](int foot) {
-          return friction == MocSteadyFriction::frozen
-                     ? Long(kImpedance) + Long(kQuadratic) * std::abs(Long(c.flow[foot])) + Long(kLinear)
-                     : Long(kImpedance) + Long(c.impedance[foot]);
-        };
-        const Long plus = Long(c.head[i - 1]) + Long(kImpedance) * c.flow[i - 1] - c.loss[i - 1];
-        const Long minus = Long(c.head[i + 1]) - Long(kImpedance) * c.flow[i + 1] + c.loss[i + 1];
-        const Long divisor = footImpedance(i - 1) + footImpedance(i + 1);
-        const Long flow = (plus - minus) / divisor;
-        const Long head = plus - footImpedance(i - 1) * flow;
-        const Long flowScale = (std::abs(plus) + std::abs(minus)) / divisor + std::abs(flow);
-        const Long headScale = std::abs(plus) + footImpedance(i - 1) * flowScale;
-        worstFlow = std::max(worstFlow, double(std::abs(Long(c.nextFlow[i]) - flow) / (epsilon * flowScale)));
-        worstHead = std::max(worstHead, double(std::abs(Long(c.nextHead[i]) - head) / (epsilon * headScale)));
+  for (const InstructionSet set : kSets) {
+    if (!instructionSetAvailable(set)) continue;
+    for (const MocSteadyFriction friction : kFrictions) {
+      for (const bool unsteady : {false, true}) {
+        for (const int reaches : reachCounts()) {
+          const KernelCase before = makeCase(reaches, 11u + static_cast<unsigned>(reaches));
+          KernelCase c = before;
+          run(mocInteriorKernel(friction, unsteady, true, set), c, unsteady);
+          const std::string where = describe(set, friction, unsteady, true, reaches);
+          for (const int end : {0, reaches}) {
+            EXPECT_EQ(c.nextHead[end], -1.0) << where;
+            EXPECT_EQ(c.nextFlow[end], -1.0) << where;
+            EXPECT_EQ(c.highest[end], before.highest[end]) << where;
+            EXPECT_EQ(c.lowest[end], before.lowest[end]) << where;
+          }
+          double worstFlow = 0.0, worstHead = 0.0;  // in units of ε times the scale
+          for (int i = 1; i < reaches; ++i) {
+            using Long = long double;
+            auto footImpedance = [&](int foot) {
+              if (friction == MocSteadyFriction::none) return Long(kImpedance);
+              return friction == MocSteadyFriction::frozen
+                         ? Long(kImpedance) + Long(kQuadratic) * std::abs(Long(c.flow[foot])) + Long(kLinear)
+                         : Long(kImpedance) + Long(c.impedance[foot]);
+            };
+            const Long loss = unsteady ? Long(1) : Long(0);
+            const Long plus = Long(c.head[i - 1]) + Long(kImpedance) * c.flow[i - 1] - loss * c.loss[i - 1];
+            const Long minus = Long(c.head[i + 1]) - Long(kImpedance) * c.flow[i + 1] + loss * c.loss[i + 1];
+            const Long divisor = footImpedance(i - 1) + footImpedance(i + 1);
+            const Long flow = (plus - minus) / divisor;
+            const Long head = plus - footImpedance(i - 1) * flow;
+            const Long flowScale = (std::abs(plus) + std::abs(minus)) / divisor + std::abs(flow);
+            const Long headScale = std::abs(plus) + footImpedance(i - 1) * flowScale;
+            worstFlow = std::max(worstFlow, double(std::abs(Long(c.nextFlow[i]) - flow) / (epsilon * flowScale)));
+            worstHead = std::max(worstHead, double(std::abs(Long(c.nextHead[i]) - head) / (epsilon * headScale)));
+            EXPECT_EQ(c.highest[i], std::max(before.highest[i], c.nextHead[i])) << where << ", point " << i;
+            EXPECT_EQ(c.lowest[i], std::min(before.lowest[i], c.nextHead[i])) << where << ", point " << i;
+          }
+          EXPECT_LE(worstFlow, 9.0) << where;
+          EXPECT_LE(worstHead, 14.0) << where;
+        }
       }
-      EXPECT_LE(worstFlow, 8.0) << reaches;
-      EXPECT_LE(worstHead, 8.0) << reaches;
     }
   }
 }
