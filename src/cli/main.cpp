@@ -7,6 +7,7 @@
 #include "cli/progress.hpp"
 #include "cli/regress_command.hpp"
 #include "cli/study_commands.hpp"
+#include "segment/moc_interior_kernel.hpp"
 #include "surge/loader.hpp"
 #include "surge/results_writer.hpp"
 #include "surge/simulation.hpp"
@@ -121,6 +122,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& error) {
     const int code = app.exit(error);
     return code == 0 ? 0 : kExitUsage;
+  }
+
+  // A kernel version forced through the environment must exist, or every run would silently test
+  // another one (docs/cli.md, "Environment").
+  if (const std::string problem = surge::instructionSetRequestProblem(); !problem.empty()) {
+    std::cerr << "surge: error: " << problem << "\n";
+    return kExitUsage;
   }
 
   if (*study.command) return surge::cli::runStudyCommand(study);

@@ -2,6 +2,8 @@
 #include "segment/moc_interior_kernel.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 
 // On x86-64 whether or not SURGE_VECTOR_CLONES is on, so that a build without the clones still
 // runs the fused versions where the processor has FMA.
@@ -194,6 +196,47 @@ InstructionSet widestInstructionSet() {
                                        : instructionSetAvailable(InstructionSet::avx2Fma) ? InstructionSet::avx2Fma
                                                                                           : InstructionSet::baseline;
   return widest;
+}
+
+namespace {
+
+struct InstructionSetName {
+  const char* name;
+  InstructionSet set;
+};
+constexpr InstructionSetName kInstructionSetNames[] = {
+    {"baseline", InstructionSet::baseline}, {"avx2", InstructionSet::avx2Fma}, {"avx512", InstructionSet::avx512}};
+
+const char* requestedInstructionSet() {
+  const char* requested = std::getenv("SURGE_MOC_KERNEL");
+  return requested != nullptr && *requested != '\0' ? requested : nullptr;
+}
+
+}  // namespace
+
+std::string instructionSetRequestProblem() {
+  const char* requested = requestedInstructionSet();
+  if (requested == nullptr) return {};
+  std::string available;
+  for (const InstructionSetName& entry : kInstructionSetNames) {
+    if (!instructionSetAvailable(entry.set)) continue;
+    if (std::strcmp(requested, entry.name) == 0) return {};
+    available += (available.empty() ? "" : ", ") + std::string(entry.name);
+  }
+  return "SURGE_MOC_KERNEL=" + std::string(requested) + ": no such MOC kernel version on this build and processor (expected one of: " +
+         available + ")";
+}
+
+InstructionSet selectedInstructionSet() {
+  static const InstructionSet selected = [] {
+    if (const char* requested = requestedInstructionSet()) {
+      for (const InstructionSetName& entry : kInstructionSetNames) {
+        if (std::strcmp(requested, entry.name) == 0 && instructionSetAvailable(entry.set)) return entry.set;
+      }
+    }
+    return widestInstructionSet();
+  }();
+  return selected;
 }
 
 MocInteriorKernel mocInteriorKernel(MocSteadyFriction friction, bool unsteady, bool envelope, InstructionSet set) {

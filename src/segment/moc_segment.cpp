@@ -43,7 +43,7 @@ void MocSegment::chooseInteriorKernel() {
     case SteadyFrictionKind::quasi: friction = MocSteadyFriction::perPoint; break;
   }
   interior_ = mocInteriorKernel(friction, unsteadyFriction_ != nullptr, highest_ != nullptr && lowest_ != nullptr,
-                                widestInstructionSet());
+                                selectedInstructionSet());
 }
 
 void MocSegment::advance(const EndState& start, const EndState& end) {

@@ -9,33 +9,21 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "regress/golden_comparison.hpp"
 #include "regress/golden_file.hpp"
 #include "surge/diagnostics.hpp"
+#include "surge_command.hpp"
 #include "test_networks.hpp"
 
 namespace surge {
 namespace {
 
-struct CommandResult {
-  int exitCode = -1;
-  std::string output;  // standard output and standard error
-};
+using CommandResult = testing::SurgeCommandResult;
 
 CommandResult runSurge(const std::string& arguments, const std::filesystem::path& directory) {
-  const std::filesystem::path capture = directory / "output.txt";
-  const std::string command = std::string(SURGE_BINARY) + " " + arguments + " > " + capture.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  CommandResult result;
-  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream file(capture);
-  std::ostringstream text;
-  text << file.rdbuf();
-  result.output = text.str();
-  return result;
+  return testing::runSurgeCommand("", arguments, directory / "output.txt");
 }
 
 std::string readText(const std::filesystem::path& path) {
