@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 
 // On x86-64 whether or not SURGE_VECTOR_CLONES is on, so that a build without the clones still
 // runs the fused versions where the processor has FMA.
@@ -44,7 +45,7 @@ struct CharacteristicFeet {
   double plus, minus, plusImpedance, minusImpedance;
 };
 
-template <MocSteadyFriction kFriction, bool kUnsteady, bool kFused>
+template <SteadyFrictionKind kFriction, bool kUnsteady, bool kFused>
 [[gnu::always_inline]] inline CharacteristicFeet characteristicFeet(int i, double B, double quadratic,
                                                                     double frozenBase, const double* __restrict H,
                                                                     const double* __restrict Q,
@@ -56,10 +57,10 @@ template <MocSteadyFriction kFriction, bool kUnsteady, bool kFused>
     feet.plus -= J[i - 1];
     feet.minus += J[i + 1];
   }
-  if constexpr (kFriction == MocSteadyFriction::frozen) {
+  if constexpr (kFriction == SteadyFrictionKind::frozen) {
     feet.plusImpedance = multiplyAdd<kFused>(quadratic, std::abs(Q[i - 1]), frozenBase);
     feet.minusImpedance = multiplyAdd<kFused>(quadratic, std::abs(Q[i + 1]), frozenBase);
-  } else if constexpr (kFriction == MocSteadyFriction::perPoint) {
+  } else if constexpr (kFriction == SteadyFrictionKind::quasi) {
     feet.plusImpedance = B + F[i - 1];
     feet.minusImpedance = B + F[i + 1];
   }
@@ -86,13 +87,13 @@ template <bool kEnvelope>
 // 1e150 s/m², and a NaN or infinity at one point of a pair reaches its partner: both only in a run
 // that has long since diverged, which the failure check's runaway head bound stops first
 // (simulation.cpp). Without friction D = 2B is a constant and the kernel multiplies by 0.5/B.
-template <MocSteadyFriction kFriction, bool kUnsteady, bool kEnvelope, bool kFused>
+template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFused>
 [[gnu::always_inline]] inline void mocInteriorBody(int n, double B, double quadratic, double linear,
                                                    const double* __restrict H, const double* __restrict Q,
                                                    const double* __restrict J, const double* __restrict F,
                                                    double* __restrict Hn, double* __restrict Qn,
                                                    double* __restrict highest, double* __restrict lowest) {
-  if constexpr (kFriction == MocSteadyFriction::none) {
+  if constexpr (kFriction == SteadyFrictionKind::none) {
     for (int i = 1; i < n; ++i) {
       double Cp = H[i - 1] + B * Q[i - 1];
       double Cm = H[i + 1] - B * Q[i + 1];
@@ -140,7 +141,7 @@ template <MocSteadyFriction kFriction, bool kUnsteady, bool kEnvelope, bool kFus
 // or unfused arithmetic is explicit, and a test can call each version (tests/unit/
 // moc_interior_kernel_test.cpp).
 #define SURGE_MOC_INTERIOR_VERSION(name, fused, attributes)                                                     \
-  template <MocSteadyFriction kFriction, bool kUnsteady, bool kEnvelope>                                       \
+  template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope>                                       \
   attributes void name(int n, double B, double quadratic, double linear, const double* __restrict H,              \
                        const double* __restrict Q, const double* __restrict J, const double* __restrict F,          \
                        double* __restrict Hn, double* __restrict Qn, double* __restrict highest,                    \
@@ -159,7 +160,7 @@ SURGE_MOC_INTERIOR_VERSION(mocInteriorAvx512, true, __attribute__((target("avx51
 #endif
 #undef SURGE_MOC_INTERIOR_VERSION
 
-template <MocSteadyFriction kFriction, bool kUnsteady, bool kEnvelope>
+template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope>
 MocInteriorKernel version(InstructionSet set) {
 #if SURGE_MOC_KERNEL_VERSIONS
   if (set == InstructionSet::avx512) return &mocInteriorAvx512<kFriction, kUnsteady, kEnvelope>;
@@ -170,7 +171,7 @@ MocInteriorKernel version(InstructionSet set) {
   return &mocInteriorBaseline<kFriction, kUnsteady, kEnvelope>;
 }
 
-template <MocSteadyFriction kFriction>
+template <SteadyFrictionKind kFriction>
 MocInteriorKernel version(bool unsteady, bool envelope, InstructionSet set) {
   if (unsteady) return envelope ? version<kFriction, true, true>(set) : version<kFriction, true, false>(set);
   return envelope ? version<kFriction, false, true>(set) : version<kFriction, false, false>(set);
@@ -198,54 +199,62 @@ InstructionSet widestInstructionSet() {
   return widest;
 }
 
+const char* instructionSetName(InstructionSet set) {
+  switch (set) {
+    case InstructionSet::avx2Fma: return "avx2";
+    case InstructionSet::avx512: return "avx512";
+    case InstructionSet::baseline: break;
+  }
+  return "baseline";
+}
+
 namespace {
 
-struct InstructionSetName {
-  const char* name;
-  InstructionSet set;
-};
-constexpr InstructionSetName kInstructionSetNames[] = {
-    {"baseline", InstructionSet::baseline}, {"avx2", InstructionSet::avx2Fma}, {"avx512", InstructionSet::avx512}};
+constexpr InstructionSet kInstructionSets[] = {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512};
 
+// SURGE_MOC_KERNEL, when set and not empty.
 const char* requestedInstructionSet() {
   const char* requested = std::getenv("SURGE_MOC_KERNEL");
   return requested != nullptr && *requested != '\0' ? requested : nullptr;
+}
+
+// The available set SURGE_MOC_KERNEL names, or none.
+std::optional<InstructionSet> requestedAvailableInstructionSet() {
+  const char* requested = requestedInstructionSet();
+  if (requested == nullptr) return std::nullopt;
+  for (const InstructionSet set : kInstructionSets) {
+    if (instructionSetAvailable(set) && std::strcmp(requested, instructionSetName(set)) == 0) return set;
+  }
+  return std::nullopt;
 }
 
 }  // namespace
 
 std::string instructionSetRequestProblem() {
   const char* requested = requestedInstructionSet();
-  if (requested == nullptr) return {};
+  if (requested == nullptr || requestedAvailableInstructionSet()) return {};
   std::string available;
-  for (const InstructionSetName& entry : kInstructionSetNames) {
-    if (!instructionSetAvailable(entry.set)) continue;
-    if (std::strcmp(requested, entry.name) == 0) return {};
-    available += (available.empty() ? "" : ", ") + std::string(entry.name);
+  for (const InstructionSet set : kInstructionSets) {
+    if (!instructionSetAvailable(set)) continue;
+    if (!available.empty()) available += ", ";
+    available += instructionSetName(set);
   }
   return "SURGE_MOC_KERNEL=" + std::string(requested) + ": no such MOC kernel version on this build and processor (expected one of: " +
          available + ")";
 }
 
 InstructionSet selectedInstructionSet() {
-  static const InstructionSet selected = [] {
-    if (const char* requested = requestedInstructionSet()) {
-      for (const InstructionSetName& entry : kInstructionSetNames) {
-        if (std::strcmp(requested, entry.name) == 0 && instructionSetAvailable(entry.set)) return entry.set;
-      }
-    }
-    return widestInstructionSet();
-  }();
+  static const InstructionSet selected = requestedAvailableInstructionSet().value_or(widestInstructionSet());
   return selected;
 }
 
-MocInteriorKernel mocInteriorKernel(MocSteadyFriction friction, bool unsteady, bool envelope, InstructionSet set) {
+MocInteriorKernel mocInteriorKernel(SteadyFrictionKind friction, bool unsteady, bool envelope, InstructionSet set) {
   switch (friction) {
-    case MocSteadyFriction::none: return version<MocSteadyFriction::none>(unsteady, envelope, set);
-    case MocSteadyFriction::frozen: return version<MocSteadyFriction::frozen>(unsteady, envelope, set);
-    case MocSteadyFriction::perPoint: break;
+    case SteadyFrictionKind::none: return version<SteadyFrictionKind::none>(unsteady, envelope, set);
+    case SteadyFrictionKind::frozen: return version<SteadyFrictionKind::frozen>(unsteady, envelope, set);
+    case SteadyFrictionKind::quasi: break;
   }
-  return version<MocSteadyFriction::perPoint>(unsteady, envelope, set);
+  return version<SteadyFrictionKind::quasi>(unsteady, envelope, set);
 }
 
 }  // namespace surge

@@ -8,11 +8,15 @@
 
 #include <string>
 
+#include "friction/steady_friction.hpp"
+
 namespace surge {
 
 // Baseline x86-64 (or the target's own), AVX2 with FMA, AVX-512.
 enum class InstructionSet { baseline, avx2Fma, avx512 };
 
+// The name SURGE_MOC_KERNEL uses for `set`: baseline, avx2 or avx512.
+const char* instructionSetName(InstructionSet set);
 // Whether `set` was compiled in (x86-64 with GCC or Clang) and this processor has it.
 bool instructionSetAvailable(InstructionSet set);
 // The widest available set.
@@ -28,17 +32,16 @@ InstructionSet selectedInstructionSet();
 // Empty when SURGE_MOC_KERNEL is unset, empty or names an available version; else the message.
 std::string instructionSetRequestProblem();
 
-// How the steady friction enters: none; frozen law R|Q| + R_lin evaluated at each foot; impedance per
-// point precomputed in F (quasi-steady).
-enum class MocSteadyFriction { none, frozen, perPoint };
+// How the steady friction enters (SteadyFrictionKind): none; the frozen law R|Q| + R_lin evaluated at
+// each foot; quasi-steady, its impedance per point precomputed in F.
 
 // n reaches, points 0…n; writes Hn, Qn at points 1…n−1 and nothing else. J (unsteady head loss per
-// point) may be null unless `unsteady`; F only for perPoint; highest/lowest (the running envelope,
+// point) may be null unless `unsteady`; F only for quasi; highest/lowest (the running envelope,
 // updated at 1…n−1) only for `envelope`. No output array may overlap an input (they are __restrict).
 using MocInteriorKernel = void (*)(int n, double B, double quadratic, double linear, const double* H, const double* Q,
                                    const double* J, const double* F, double* Hn, double* Qn, double* highest,
                                    double* lowest);
 
-MocInteriorKernel mocInteriorKernel(MocSteadyFriction friction, bool unsteady, bool envelope, InstructionSet set);
+MocInteriorKernel mocInteriorKernel(SteadyFrictionKind friction, bool unsteady, bool envelope, InstructionSet set);
 
 }  // namespace surge

@@ -36,14 +36,8 @@ EndRelation MocSegment::endRelation() const {
 }
 
 void MocSegment::chooseInteriorKernel() {
-  MocSteadyFriction friction = MocSteadyFriction::none;
-  switch (parameters_.steadyFriction.kind) {
-    case SteadyFrictionKind::none: friction = MocSteadyFriction::none; break;
-    case SteadyFrictionKind::frozen: friction = MocSteadyFriction::frozen; break;
-    case SteadyFrictionKind::quasi: friction = MocSteadyFriction::perPoint; break;
-  }
-  interior_ = mocInteriorKernel(friction, unsteadyFriction_ != nullptr, highest_ != nullptr && lowest_ != nullptr,
-                                selectedInstructionSet());
+  interior_ = mocInteriorKernel(parameters_.steadyFriction.kind, unsteadyFriction_ != nullptr,
+                                highest_ != nullptr && lowest_ != nullptr, selectedInstructionSet());
 }
 
 void MocSegment::advance(const EndState& start, const EndState& end) {

@@ -25,13 +25,11 @@ std::string compareEveryShippedNetwork() {
 
 TEST(MocKernelVersions, EveryAvailableVersionReproducesTheGoldens) {
   const std::filesystem::path capture = std::filesystem::temp_directory_path() / "surge_moc_kernel_versions.txt";
-  for (const char* version : {"baseline", "avx2", "avx512"}) {
-    const InstructionSet set = std::string(version) == "baseline" ? InstructionSet::baseline
-                               : std::string(version) == "avx2"   ? InstructionSet::avx2Fma
-                                                                  : InstructionSet::avx512;
+  for (const InstructionSet set : {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512}) {
     if (!instructionSetAvailable(set)) continue;
+    const std::string version = instructionSetName(set);
     const testing::SurgeCommandResult result =
-        testing::runSurgeCommand(std::string("SURGE_MOC_KERNEL=") + version, compareEveryShippedNetwork(), capture);
+        testing::runSurgeCommand("SURGE_MOC_KERNEL=" + version, compareEveryShippedNetwork(), capture);
     EXPECT_EQ(result.exitCode, 0) << version << ":\n" << result.output;
   }
   std::filesystem::remove(capture);

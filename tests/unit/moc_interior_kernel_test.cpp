@@ -54,7 +54,7 @@ bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-const MocSteadyFriction kFrictions[] = {MocSteadyFriction::none, MocSteadyFriction::frozen, MocSteadyFriction::perPoint};
+const SteadyFrictionKind kFrictions[] = {SteadyFrictionKind::none, SteadyFrictionKind::frozen, SteadyFrictionKind::quasi};
 const InstructionSet kSets[] = {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512};
 
 // Interiors of 0 to 39 points (every remainder of the 16-point blocks, with 0, 1 and 2 blocks), and
@@ -67,8 +67,8 @@ std::vector<int> reachCounts() {
   return counts;
 }
 
-std::string describe(InstructionSet set, MocSteadyFriction friction, bool unsteady, bool envelope, int reaches) {
-  return "set " + std::to_string(static_cast<int>(set)) + ", friction " + std::to_string(static_cast<int>(friction)) +
+std::string describe(InstructionSet set, SteadyFrictionKind friction, bool unsteady, bool envelope, int reaches) {
+  return std::string(instructionSetName(set)) + ", friction " + std::to_string(static_cast<int>(friction)) +
          ", unsteady " + std::to_string(unsteady) + ", envelope " + std::to_string(envelope) + ", reaches " +
          std::to_string(reaches);
 }
@@ -80,7 +80,7 @@ TEST(MocInteriorKernel, EveryFusedVersionGivesTheSameBits) {
   }
   if (fused.size() < 2) GTEST_SKIP() << "fewer than two fused versions on this build or processor";
   for (std::size_t v = 1; v < fused.size(); ++v) {
-    for (const MocSteadyFriction friction : kFrictions) {
+    for (const SteadyFrictionKind friction : kFrictions) {
       for (const bool unsteady : {false, true}) {
         for (const bool envelope : {false, true}) {
           for (const int reaches : reachCounts()) {
@@ -112,7 +112,7 @@ TEST(MocInteriorKernel, EveryVersionIsTheCharacteristicQuotientToRounding) {
   const double epsilon = std::ldexp(1.0, -53);
   for (const InstructionSet set : kSets) {
     if (!instructionSetAvailable(set)) continue;
-    for (const MocSteadyFriction friction : kFrictions) {
+    for (const SteadyFrictionKind friction : kFrictions) {
       for (const bool unsteady : {false, true}) {
         for (const int reaches : reachCounts()) {
           const KernelCase before = makeCase(reaches, 11u + static_cast<unsigned>(reaches));
@@ -129,8 +129,8 @@ TEST(MocInteriorKernel, EveryVersionIsTheCharacteristicQuotientToRounding) {
           for (int i = 1; i < reaches; ++i) {
             using Long = long double;
             auto footImpedance = [&](int foot) {
-              if (friction == MocSteadyFriction::none) return Long(kImpedance);
-              return friction == MocSteadyFriction::frozen
+              if (friction == SteadyFrictionKind::none) return Long(kImpedance);
+              return friction == SteadyFrictionKind::frozen
                          ? Long(kImpedance) + Long(kQuadratic) * std::abs(Long(c.flow[foot])) + Long(kLinear)
                          : Long(kImpedance) + Long(c.impedance[foot]);
             };
