@@ -10,6 +10,10 @@
 
 #include "util/vector_clones.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace surge {
 
 static long strideFor(std::optional<double> interval, double dt) {
@@ -28,6 +32,19 @@ constexpr std::size_t kTargetDatasetBlockBytes = std::size_t{1} << 20;
 // that splits its run into many short blocks costs seconds (measured: 32 MiB, 91-row blocks, took
 // the 10 s run of that network's stepping loop from 0.6 s to 5.4 s); 256 MiB writes it in one block.
 constexpr std::size_t kBufferBudgetBytes = std::size_t{256} << 20;
+
+#if defined(__SSE2__)
+constexpr bool kStreamsColumns = true;
+#else
+constexpr bool kStreamsColumns = false;  // no portable non-temporal store: ordinary stores
+#endif
+
+// The first element of `storage` on a 64-byte boundary (storage has kDoublesPerLine spare doubles).
+static double* firstLineOf(std::vector<double>& storage) {
+  const auto address = reinterpret_cast<std::uintptr_t>(storage.data());
+  const std::uintptr_t line = kDoublesPerLine * sizeof(double);
+  return storage.data() + ((line - address % line) % line) / sizeof(double);
+}
 
 static std::size_t rowsPerBlock(std::size_t bytesPerRowOfOneDataset, std::size_t bytesPerRowOfAll, std::size_t plannedRows) {
   const std::size_t rows = std::min({kTargetDatasetBlockBytes / bytesPerRowOfOneDataset, kBufferBudgetBytes / bytesPerRowOfAll,
@@ -102,7 +119,10 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
   seriesCount_ = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), r.probes.size(), r.inlineValves.size());
   r.plannedSamples = plannedRowsOf(plan.steps, r.sampleStride);
   r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), seriesCount_ * sizeof(double), r.plannedSamples);
-  samples_.assign(seriesCount_ * r.sampleRowsPerBlock, 0.0);
+  columnStride_ = (r.sampleRowsPerBlock + kStagedRows - 1) / kStagedRows * kStagedRows;
+  sampleStorage_.assign(seriesCount_ * columnStride_ + kDoublesPerLine, 0.0);  // room to start on a line boundary
+  samples_ = firstLineOf(sampleStorage_);
+  streamsColumns_ = kStreamsColumns && seriesCount_ * columnStride_ * sizeof(double) >= kSmallestStreamedBlockBytes;
   stage_.assign(kStagedRows * seriesCount_, 0.0);
   std::size_t widestProfile = 0, profilePoints = 0;
   for (const Recording::Profile& profile : r.profiles) {
@@ -203,6 +223,33 @@ SURGE_HOT_LOOP void updateEnvelope(int points, const double* __restrict heads, d
   }
 }
 
+// Series [begin, end) of a whole staged group (kStagedRows rows, [row][series] in `stage`) into
+// their columns, one aligned 64-byte line each from `firstRowOfColumns` (column s at s · stride),
+// with non-temporal stores (recorder.hpp). The caller fences (fenceStreamedRows).
+void streamStagedGroup(const double* stage, std::size_t seriesCount, std::size_t begin, std::size_t end,
+                       double* firstRowOfColumns, std::size_t stride) {
+  constexpr std::size_t rows = Recorder::stagedRowsPerGroup();
+  static_assert(rows % 8 == 0, "a group of a series is whole 64-byte lines");
+  for (std::size_t s = begin; s < end; ++s) {
+    const double* staged = stage + s;
+    double* line = firstRowOfColumns + s * stride;
+#if defined(__SSE2__)
+    for (std::size_t row = 0; row < rows; row += 2) {
+      _mm_stream_pd(line + row, _mm_set_pd(staged[(row + 1) * seriesCount], staged[row * seriesCount]));
+    }
+#else
+    for (std::size_t row = 0; row < rows; ++row) line[row] = staged[row * seriesCount];
+#endif
+  }
+}
+
+// Orders this thread's non-temporal stores before its later stores (the barrier, the flush).
+void fenceStreamedRows() {
+#if defined(__SSE2__)
+  _mm_sfence();
+#endif
+}
+
 }  // namespace
 
 void Recorder::record(long step, double time, const std::vector<double>& nodeHead,
@@ -228,7 +275,11 @@ void Recorder::recordNodes(long step, double time, const std::vector<double>& no
   if (!samplesNow(step)) return;
   double* row = stagedRow() + 1;  // series 1 + n: node n
   for (int n = begin; n < end; ++n) row[n] = nodeHead[n];
-  if (completesStagedRows()) moveStagedRows(1 + begin, 1 + end);
+  if (completesStagedRows()) {
+    moveStagedRows(1 + begin, 1 + end);
+    // This thread's pipes were moved in recordPipes, before recordNodes (recorder.hpp).
+    if (streamsColumns_) fenceStreamedRows();
+  }
 }
 
 void Recorder::recordPipes(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments, int begin,
@@ -291,6 +342,7 @@ void Recorder::finishStep(long step, double time, const std::vector<std::unique_
   if (completesStagedRows()) {
     moveStagedRows(0, 1);
     moveStagedRows(first, seriesCount_);
+    if (streamsColumns_) fenceStreamedRows();
     stagedFrom_ = sampleRows_ + 1;
   }
   ++sampleRows_;
@@ -302,9 +354,12 @@ void Recorder::moveStagedRows(std::size_t begin, std::size_t end) {
 }
 
 void Recorder::moveStagedRows(std::size_t begin, std::size_t end, std::size_t firstRow, std::size_t endRow) {
-  const std::size_t capacity = recording_.sampleRowsPerBlock;
+  if (streamsColumns_ && firstRow % kStagedRows == 0 && endRow == firstRow + kStagedRows) {
+    streamStagedGroup(stage_.data(), seriesCount_, begin, end, samples_ + firstRow, columnStride_);
+    return;
+  }
   for (std::size_t s = begin; s < end; ++s) {
-    double* column = samples_.data() + s * capacity;
+    double* column = samples_ + s * columnStride_;
     for (std::size_t row = firstRow; row < endRow; ++row) column[row] = stage_[(row % kStagedRows) * seriesCount_ + s];
   }
 }
@@ -319,8 +374,8 @@ void Recorder::flushSamples() {
   if (sampleRows_ == 0) return;
   moveUnfinishedStagedRows();
   const Recording& r = recording_;
-  sink_->appendSamples({sampleRows_, r.sampleRowsPerBlock, r.nodeHead.size(), r.pipeEnds.size(), r.probes.size(),
-                        r.inlineValves.size(), samples_.data()});
+  sink_->appendSamples({sampleRows_, columnStride_, r.nodeHead.size(), r.pipeEnds.size(), r.probes.size(),
+                        r.inlineValves.size(), samples_});
   sampleRows_ = 0;
   stagedFrom_ = 0;
   handedOn_ = true;
@@ -353,14 +408,14 @@ void Recorder::streamTo(RecordingSink& sink) {
 void Recorder::takeBackFromMemory() {
   moveUnfinishedStagedRows();
   Recording& r = recording_;
-  const std::size_t samples = r.time.size(), capacity = r.sampleRowsPerBlock;
+  const std::size_t samples = r.time.size(), capacity = r.sampleRowsPerBlock, stride = columnStride_;
   std::size_t profileRows = r.profiles.empty() ? 0 : r.profiles.front().time.size();
   if (samples + sampleRows_ > capacity || profileRows + profileRows_ > r.profileRowsPerBlock) {
     throw std::logic_error("Recorder::streamTo: more rows were recorded than one block holds");
   }
   const std::vector<std::vector<double>*> series = seriesInBlockOrder(r);
   for (std::size_t s = 0; s < series.size(); ++s) {
-    double* column = samples_.data() + s * capacity;
+    double* column = samples_ + s * stride;
     std::copy_backward(column, column + sampleRows_, column + samples + sampleRows_);
     std::copy(series[s]->begin(), series[s]->end(), column);
     series[s]->clear();
@@ -402,11 +457,7 @@ void Recorder::attachEnvelopes(const std::vector<std::unique_ptr<PipeSegment>>& 
   }
 }
 
-double* Recorder::envelopeBase() {
-  const auto address = reinterpret_cast<std::uintptr_t>(envelopeStorage_.data());
-  const std::uintptr_t line = kDoublesPerLine * sizeof(double);
-  return envelopeStorage_.data() + ((line - address % line) % line) / sizeof(double);
-}
+double* Recorder::envelopeBase() { return firstLineOf(envelopeStorage_); }
 
 void Recorder::copyEnvelopesToRecording() {
   for (std::size_t k = 0; k < recording_.envelopes.size(); ++k) {
@@ -418,7 +469,7 @@ void Recorder::copyEnvelopesToRecording() {
 }
 
 std::size_t Recorder::bufferedBytes() const {
-  std::size_t doubles = samples_.capacity() + stage_.capacity();
+  std::size_t doubles = sampleStorage_.capacity() + stage_.capacity();
   for (const ProfileBuffer& buffer : profileBuffers_) doubles += buffer.time.capacity() + buffer.head.capacity() + buffer.flow.capacity();
   return doubles * sizeof(double);
 }

@@ -60,6 +60,13 @@ class Recorder {
   const Recording& recording();
   long sampleStride() const { return recording_.sampleStride; }
   std::size_t bufferedBytes() const;
+  // Rows staged before they move into the columns together (below).
+  static constexpr std::size_t stagedRowsPerGroup() { return kStagedRows; }
+  // A block of sample columns at least this large is written with non-temporal stores (below): it
+  // is larger than the L2 caches of the machines measured (2–4 MB a core), so it would not stay in
+  // cache until it is flushed anyway. Smaller blocks (the reference rig's is 60 KB) stay in cache
+  // and are written with ordinary stores.
+  static constexpr std::size_t kSmallestStreamedBlockBytes = std::size_t{4} << 20;
 
  private:
   Recording recording_;
@@ -68,14 +75,28 @@ class Recorder {
   bool handedOn_ = false;  // a block already went to the sink
   long lastStep_ = 0;
   std::size_t seriesCount_ = 0;
-  std::vector<double> samples_;  // [series][sampleRowsPerBlock], SampleBlock's layout
+  // The block: [series][columnStride_], SampleBlock's layout (rowCapacity = columnStride_), from
+  // samples_, the first 64-byte boundary in sampleStorage_ (set once; the storage never grows).
+  std::vector<double> sampleStorage_;
+  double* samples_ = nullptr;
+  // Doubles from one series' column to the next: the rows of a block rounded up to whole 64-byte
+  // lines, so that each group of kStagedRows rows of a series is one aligned line.
+  std::size_t columnStride_ = 0;
   std::size_t sampleRows_ = 0;
   // A sample row is written whole into stage_, [row % kStagedRows][series], and every kStagedRows
   // rows each series' values move into its column of samples_ together: a row written straight
   // into the columns touched one cache line per series, 46 000 a step on a 10 000-pipe network.
   // Each part of a step moves the series it wrote (recordNodes, recordPipes, finishStep), so the
   // threaded stepping moves them in parallel; a flush first moves the rows of a group it cuts short.
+  //
+  // When the block is far larger than any cache (streamsColumns_), a whole group is written to each
+  // column with non-temporal stores: one full line each, so the processor neither reads the line
+  // from memory before writing it (each group wrote 46 000 lines scattered over the block, every one
+  // a cache miss) nor keeps it in cache. Such stores are weakly ordered: the parts that move a group
+  // (recordNodes, finishStep) end with a store fence, before the step's barrier or the flush reads
+  // the block.
   static constexpr std::size_t kStagedRows = 8;
+  bool streamsColumns_ = false;
   std::vector<double> stage_;
   std::size_t stagedFrom_ = 0;  // rows of the block before this one are in samples_ already
   double* stagedRow() { return stage_.data() + (sampleRows_ % kStagedRows) * seriesCount_; }

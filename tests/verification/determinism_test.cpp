@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "simulation/recorder.hpp"
 #include "surge/results_writer.hpp"
 #include "test_networks.hpp"
 
@@ -123,6 +124,89 @@ TEST(Determinism, ThreadCountDoesNotChangeNetworksWithEveryNodeKind) {
     const NetworkDefinition network = loadNetworkFile(testing::sourcePath(file));
     const RunResult serial = runOn(network, 1);
     expectBitwiseEqual(serial, runOn(network, 2));
+  }
+}
+
+// check(series of a, the same series of b, "node n" or "pipe p") for every node head and pipe end series.
+template <class Check>
+void forEachNodeAndEndSeries(const Recording& a, const Recording& b, Check check) {
+  for (std::size_t n = 0; n < b.nodeHead.size(); ++n) check(a.nodeHead[n], b.nodeHead[n], "node " + std::to_string(n));
+  for (std::size_t p = 0; p < b.pipeEnds.size(); ++p) {
+    for (auto series : {&Recording::PipeEnds::flowStart, &Recording::PipeEnds::flowEnd, &Recording::PipeEnds::headStart,
+                        &Recording::PipeEnds::headEnd}) {
+      check(a.pipeEnds[p].*series, b.pipeEnds[p].*series, "pipe " + std::to_string(p));
+    }
+  }
+}
+
+// A block of sample columns of Recorder::kSmallestStreamedBlockBytes or more is written with
+// non-temporal stores (src/simulation/recorder.hpp), which the small runs above never do. The
+// 182-pipe grid sampled at every step for 2.5 s (1400 steps: a block of 1024 rows of 829 series,
+// 6.8 MB, handed on during the run, then a partial one) takes that path. Checked at every row: the
+// time is the step's, the end series of three pipes are the first and last points of their
+// profiles (recorded every step through a buffer of their own), the first rows are those of a run
+// of 0.1 s (57 rows, 0.4 MB, ordinary stores), and two threads (each worker fences its own stores
+// before the step's barrier) record the same bits as one.
+TEST(Determinism, LargeBlocksOfSeriesAreRecordedLikeSmallOnes) {
+  auto gridSampledEveryStep = [](double duration, bool withProfiles) {
+    NetworkDefinition grid = loadNetworkFile(testing::sourcePath("networks/large/grid_10x10.yaml"));
+    RunOverrides overrides;
+    overrides.duration = duration;
+    overrides.samplingInterval = 1e-9;  // below Δt: every step
+    applyOverrides(grid, overrides);
+    if (withProfiles) {
+      for (std::size_t p : {std::size_t{0}, grid.pipes.size() / 2, grid.pipes.size() - 1}) {
+        grid.outputs.profilePipes.emplace_back(grid.pipes[p].name, SourceLocation{});
+      }
+      grid.outputs.profileInterval = 1e-9;
+    }
+    return grid;
+  };
+  auto runOf = [](NetworkDefinition network, int threads, bool expectStreamedBlock) {
+    auto simulation = std::make_unique<Simulation>(std::move(network));
+    simulation->setThreads(threads);
+    EXPECT_EQ(simulation->recordingBufferBytes() >= Recorder::kSmallestStreamedBlockBytes, expectStreamedBlock);
+    simulation->run();
+    return simulation;
+  };
+  const auto shortRun = runOf(gridSampledEveryStep(0.1, false), 1, false);
+  const Recording& prefix = shortRun->recording();
+  ASSERT_GT(prefix.time.size(), 2 * Recorder::stagedRowsPerGroup() + 1);  // whole groups and a partial one
+  auto startsWith = [](const std::vector<double>& series, const std::vector<double>& first) {
+    return series.size() > first.size() && std::memcmp(series.data(), first.data(), first.size() * sizeof(double)) == 0;
+  };
+  std::unique_ptr<Simulation> oneThread;
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    auto longRun = runOf(gridSampledEveryStep(2.5, true), threads, true);
+    const Recording& r = longRun->recording();
+    const std::size_t rows = r.time.size();
+    ASSERT_GT(rows, 1024U + Recorder::stagedRowsPerGroup());  // a full block and more
+    for (std::size_t row = 0; row < rows; ++row) {
+      ASSERT_EQ(r.time[row], static_cast<double>(row) * r.time[1]) << "row " << row;  // time = step · Δt
+    }
+    ASSERT_EQ(r.profiles.size(), 3U);
+    for (const Recording::Profile& profile : r.profiles) {
+      const Recording::PipeEnds& ends = r.pipeEnds[profile.pipe];
+      const std::size_t points = profile.position.size();
+      ASSERT_EQ(profile.time.size(), rows);
+      for (std::size_t row = 0; row < rows; ++row) {
+        const double* head = profile.head.data() + row * points;
+        const double* flow = profile.flow.data() + row * points;
+        ASSERT_TRUE(bitwiseEqual(ends.headStart[row], head[0]) && bitwiseEqual(ends.headEnd[row], head[points - 1]) &&
+                    bitwiseEqual(ends.flowStart[row], flow[0]) && bitwiseEqual(ends.flowEnd[row], flow[points - 1]))
+            << "pipe " << profile.pipe << ", row " << row;
+      }
+    }
+    EXPECT_TRUE(startsWith(r.time, prefix.time));
+    forEachNodeAndEndSeries(r, prefix, [&](const std::vector<double>& series, const std::vector<double>& first,
+                                           const std::string& where) { EXPECT_TRUE(startsWith(series, first)) << where; });
+    if (!oneThread) {
+      oneThread = std::move(longRun);
+      continue;
+    }
+    forEachNodeAndEndSeries(r, oneThread->recording(), [&](const std::vector<double>& series, const std::vector<double>& serial,
+                                                           const std::string& where) { EXPECT_TRUE(bitwiseEqual(series, serial)) << where; });
   }
 }
 
