@@ -43,16 +43,14 @@ constexpr int kBlock = 8;
 
 // y_k ← a_k y_k + b_k ΔQ and loss = scale · Σ_k y_k. Blocks of eight points run through all terms with
 // ΔQ and the running sum in registers, so each term-point costs one load and one store of y_k (a
-// term-by-term sweep over all points also reloads and stores the sum). The state is laid out in the
-// order the loop reads it, [block][term][eight points], then the last points % 8 as [term][point]:
-// one sequential stream through memory per step, which the hardware prefetchers follow, instead of
-// one stream per term a pipe's length apart. Every point still adds its terms in the order
-// k = 0, 1, …, as the scalar tail does: results are the same in any instruction set
-// (util/vector_clones.hpp).
+// term-by-term sweep over all points also reloads and stores the sum). Every point still adds its
+// terms in the order k = 0, 1, …, as the scalar tail does: results are the same in any instruction
+// set (util/vector_clones.hpp).
 SURGE_HOT_LOOP void convolutionUpdate(int terms, int points, const double* __restrict decay,
                                       const double* __restrict gain, const double* __restrict flowNew,
                                       const double* __restrict flowOld, double* __restrict state,
                                       double* __restrict loss, double scale) {
+  const std::size_t stride = static_cast<std::size_t>(points);
   int j = 0;
   for (; j + kBlock <= points; j += kBlock) {
     // memcpy: the unaligned vector loads and stores (no alignment is assumed for the arrays).
@@ -60,9 +58,8 @@ SURGE_HOT_LOOP void convolutionUpdate(int terms, int points, const double* __res
     std::memcpy(&newer, flowNew + j, sizeof newer);
     std::memcpy(&older, flowOld + j, sizeof older);
     const PointBlock change = newer - older;
-    double* block = state + static_cast<std::size_t>(j) * terms;
     for (int k = 0; k < terms; ++k) {
-      double* y = block + k * kBlock;
+      double* y = state + k * stride + j;
       PointBlock history;
       std::memcpy(&history, y, sizeof history);
       history = decay[k] * history + gain[k] * change;
@@ -72,13 +69,11 @@ SURGE_HOT_LOOP void convolutionUpdate(int terms, int points, const double* __res
     sum *= scale;
     std::memcpy(loss + j, &sum, sizeof sum);
   }
-  const int first = j, tail = points - first;
-  double* tailState = state + static_cast<std::size_t>(first) * terms;
   for (; j < points; ++j) {
     const double change = flowNew[j] - flowOld[j];
     double sum = 0.0;
     for (int k = 0; k < terms; ++k) {
-      double& y = tailState[k * tail + (j - first)];
+      double& y = state[k * stride + j];
       y = decay[k] * y + gain[k] * change;
       sum += y;
     }

@@ -48,7 +48,7 @@ class ConvolutionFriction final : public UnsteadyFriction {
   int terms_, points_;
   double lossPerFlow_;
   std::vector<double> decay_, gain_;  // a_k, b_k
-  std::vector<double> state_;         // [block of 8 points][term][point], then the rest [term][point]
+  std::vector<double> state_;         // [term][point]
 };
 
 // Instantaneous-acceleration model (Brunone, Vítkovský sign-corrected):
