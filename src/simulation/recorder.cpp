@@ -277,7 +277,8 @@ void Recorder::recordNodes(long step, double time, const std::vector<double>& no
   for (int n = begin; n < end; ++n) row[n] = nodeHead[n];
   if (completesStagedRows()) {
     moveStagedRows(1 + begin, 1 + end);
-    // This thread's pipes were moved in recordPipes, before recordNodes (recorder.hpp).
+    // This thread's pipes were moved in its recordPipes before recordNodes in the stepping (the
+    // contract in recorder.hpp); in record(), at step 0, finishStep fences them.
     if (streamsColumns_) fenceStreamedRows();
   }
 }

@@ -40,7 +40,9 @@ class Recorder {
   // prepare, recordNodes over all nodes, recordPipes over all pipes and finishStep, in that order.
   // prepare: one thread, before any part of the step (hands a full block on when the step's row
   // needs its space). recordNodes, recordPipes: any threads at once on disjoint ranges (extremes,
-  // envelopes, the step's row of each node and pipe). finishStep: one thread, after all parts (the
+  // envelopes, the step's row of each node and pipe); a thread that calls recordPipes for a step
+  // calls recordNodes (its range may be empty) after it and before the step's barrier, since that
+  // fences the rows recordPipes streamed (below). finishStep: one thread, after all parts (the
   // time, probes and inline valves; counts the row). A step whose finishStep is not called (the run
   // stopped) is not in the series; its values may be in the extremes and envelopes.
   void prepare(long step);

@@ -144,7 +144,8 @@ void forEachNodeAndEndSeries(const Recording& a, const Recording& b, Check check
 // 182-pipe grid sampled at every step for 2.5 s (1400 steps: a block of 1024 rows of 829 series,
 // 6.8 MB, handed on during the run, then a partial one) takes that path. Checked at every row: the
 // time is the step's, the end series of three pipes are the first and last points of their
-// profiles (recorded every step through a buffer of their own), the first rows are those of a run
+// profiles (recorded every step through a buffer of their own), every node's head is the head at
+// the ends of the pipes that meet there, the first rows are those of a run
 // of 0.1 s (57 rows, 0.4 MB, ordinary stores), and two threads (each worker fences its own stores
 // before the step's barrier) record the same bits as one.
 TEST(Determinism, LargeBlocksOfSeriesAreRecordedLikeSmallOnes) {
@@ -197,6 +198,15 @@ TEST(Determinism, LargeBlocksOfSeriesAreRecordedLikeSmallOnes) {
                     bitwiseEqual(ends.flowStart[row], flow[0]) && bitwiseEqual(ends.flowEnd[row], flow[points - 1]))
             << "pipe " << profile.pipe << ", row " << row;
       }
+    }
+    // Every node's head column at every row, against the ends of the pipes that meet there (a pipe's
+    // end takes its node's head).
+    const NetworkDefinition& network = longRun->network();
+    for (std::size_t p = 0; p < network.pipes.size(); ++p) {
+      const auto start = network.findNode(network.pipes[p].startNode) - network.nodes.data();
+      const auto end = network.findNode(network.pipes[p].endNode) - network.nodes.data();
+      ASSERT_TRUE(bitwiseEqual(r.nodeHead[start], r.pipeEnds[p].headStart)) << "pipe " << p << " and its start node";
+      ASSERT_TRUE(bitwiseEqual(r.nodeHead[end], r.pipeEnds[p].headEnd)) << "pipe " << p << " and its end node";
     }
     EXPECT_TRUE(startsWith(r.time, prefix.time));
     forEachNodeAndEndSeries(r, prefix, [&](const std::vector<double>& series, const std::vector<double>& first,
