@@ -105,8 +105,9 @@ void expectSameContents(const FileContents& expected, const FileContents& actual
   EXPECT_EQ(expected.groupAttributes, actual.groupAttributes);
 }
 
-// Runs `network` in memory and streamed into directory/memory and directory/streamed.
-void writeBothWays(const NetworkDefinition& network, const fs::path& directory, Simulation& inMemory, Simulation& streamed) {
+// Runs the same network in memory (`inMemory`) and streamed (`streamed`), into directory/memory and
+// directory/streamed.
+void writeBothWays(const fs::path& directory, Simulation& inMemory, Simulation& streamed) {
   inMemory.run();
   writeRunOutputs(inMemory, (directory / "memory").string());
   StreamedRunOutputs outputs(streamed, (directory / "streamed").string());
@@ -118,7 +119,7 @@ TEST(StreamedResults, SameFileAsWrittenFromTheInMemoryRecording) {
   const fs::path directory = scratchDirectory("same");
   const NetworkDefinition network = referenceRigWithProfile(0.5);
   Simulation inMemory(network), streamed(network);
-  writeBothWays(network, directory, inMemory, streamed);
+  writeBothWays(directory, inMemory, streamed);
   const FileContents expected = readContents(directory / "memory" / "results.h5");
   const FileContents actual = readContents(directory / "streamed" / "results.h5");
   expectSameContents(expected, actual);
@@ -148,7 +149,7 @@ TEST(StreamedResults, InlineValveSeriesStreamLikeTheOthers) {
   const fs::path directory = scratchDirectory("inline");
   const NetworkDefinition network = loadNetworkFile(testing::sourcePath("networks/inline_valve.yaml"));
   Simulation inMemory(network), streamed(network);
-  writeBothWays(network, directory, inMemory, streamed);
+  writeBothWays(directory, inMemory, streamed);
   const FileContents actual = readContents(directory / "streamed" / "results.h5");
   expectSameContents(readContents(directory / "memory" / "results.h5"), actual);
   const Recording& recording = inMemory.recording();

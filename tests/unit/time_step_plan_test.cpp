@@ -50,7 +50,9 @@ void expectPlanProperties(const NetworkDefinition& network, const TimeStepPlan& 
     const PipeGrid& grid = plan.pipes[p];
     const double requested = pipe.reaches ? *pipe.reaches : std::max(1.0, std::round(pipe.length / pipe.dx.value_or(*network.defaultDx)));
     EXPECT_GE(grid.reaches, requested) << pipe.name;
-    if (!network.isCourantOneMoc(pipe)) EXPECT_LE(grid.courant, courant * (1.0 + kRoundOff)) << pipe.name;
+    if (!network.isCourantOneMoc(pipe)) {
+      EXPECT_LE(grid.courant, courant * (1.0 + kRoundOff)) << pipe.name;
+    }
   }
   EXPECT_LE(plan.largestAdjustment, oldRuleLargestAdjustment(network, plan.largestAllowedDt) + kRoundOff);
 }
@@ -110,7 +112,9 @@ TEST(TimeStepPlan, TheStepReductionBoundsTheSearch) {
     network.timeStep.maxStepReduction = reduction;
     const TimeStepPlan plan = planTimeSteps(network);
     expectPlanProperties(network, plan);
-    if (reduction == 0.0) EXPECT_EQ(plan.dt, plan.largestAllowedDt);
+    if (reduction == 0.0) {
+      EXPECT_EQ(plan.dt, plan.largestAllowedDt);
+    }
     EXPECT_LE(plan.largestAdjustment, previous + kRoundOff) << reduction;
     previous = plan.largestAdjustment;
   }
@@ -195,7 +199,8 @@ TEST(TimeStepPlan, ScalesToTenThousandPipes) {
   std::uniform_real_distribution<double> length(5.0, 500.0), speed(900.0, 1400.0);
   for (int p = 0; p < 10000; ++p) {
     PipeDefinition pipe;
-    pipe.name = "p" + std::to_string(p);
+    pipe.name = "p";
+    pipe.name += std::to_string(p);  // not "p" + …: GCC 12 warns falsely (-Wrestrict, its bug 105329)
     pipe.length = length(random);
     pipe.waveSpeed = speed(random);
     network.pipes.push_back(pipe);
@@ -238,7 +243,10 @@ INSTANTIATE_TEST_SUITE_P(Networks, ShippedNetworkPlan, ::testing::ValuesIn(testi
 
 TEST(TimeStepPlan, CommandLineDxOverridesEveryPipe) {
   NetworkDefinition network = testing::networkFromText(kTwoPipes);
-  applyOverrides(network, RunOverrides{std::nullopt, 0.5, std::nullopt, 2.0});
+  RunOverrides overrides;
+  overrides.dx = 0.5;
+  overrides.duration = 2.0;
+  applyOverrides(network, overrides);
   const TimeStepPlan plan = planTimeSteps(network);
   EXPECT_GE(plan.pipes[1].reaches, 191);
   expectPlanProperties(network, plan);
