@@ -167,10 +167,10 @@ struct ResultsFile::Datasets {
   }
 };
 
-ResultsFile::ResultsFile(const Simulation& simulation, const std::string& path, std::size_t samples, std::size_t profileRows)
+ResultsFile::ResultsFile(const Simulation& simulation, const Recording& recording, const std::string& path,
+                         std::size_t samples, std::size_t profileRows)
     : datasets_(std::make_unique<Datasets>()) {
   const NetworkDefinition& network = simulation.network();
-  const Recording& recording = simulation.recording();
   const hsize_t sampleRows = samples;
   H5::Exception::dontPrint();
   H5::H5File& file = datasets_->file;

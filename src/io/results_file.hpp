@@ -13,9 +13,13 @@ namespace surge {
 
 class ResultsFile final : public RecordingSink {
  public:
-  // Creates (truncates) `path` for `simulation`, whose Recording gives the profiles and probes, with
-  // `samples` rows per time series and `profileRows` per profile. Throws H5::Exception.
-  ResultsFile(const Simulation& simulation, const std::string& path, std::size_t samples, std::size_t profileRows);
+  // Creates (truncates) `path` for `simulation`, with `samples` rows per time series and
+  // `profileRows` per profile. `recording` is the simulation's Recording (simulation.recording()),
+  // of which only the layout is read (probes, inline valves, profiles: what they are and where),
+  // which a run does not change: so the file can be created on another thread while the run steps.
+  // Reads nothing else of the simulation but its network and time step. Throws H5::Exception.
+  ResultsFile(const Simulation& simulation, const Recording& recording, const std::string& path, std::size_t samples,
+              std::size_t profileRows);
   ~ResultsFile() override;
   void appendSamples(const SampleBlock& block) override;
   void appendProfile(const ProfileBlock& block) override;

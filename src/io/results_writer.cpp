@@ -5,6 +5,8 @@
 #include <H5Cpp.h>
 
 #include <fstream>
+#include <future>
+#include <thread>
 
 #include "io/results_file.hpp"
 #include "simulation/recorder.hpp"
@@ -77,7 +79,7 @@ void writeRunOutputs(const Simulation& simulation, const std::string& directory)
     reportingOutputErrors(paths, [&] {
       fs::create_directories(directory);
       const Recording& recording = simulation.recording();
-      ResultsFile file(simulation, paths.resultsTemporary.string(), recording.time.size(),
+      ResultsFile file(simulation, recording, paths.resultsTemporary.string(), recording.time.size(),
                        recording.profiles.empty() ? 0 : recording.profiles.front().time.size());
       replayRecording(recording, file);
       file.finish(recording);
@@ -95,9 +97,32 @@ struct StreamedRunOutputs::State {
   OutputPaths paths;
   fs::path createdDirectory;
   std::unique_ptr<ResultsFile> file;
+  // results.h5 while it is being created on a thread of its own (the constructor says when), and
+  // how long that took, written by that thread before it finishes.
+  std::future<std::unique_ptr<ResultsFile>> creation;
+  double creationSeconds = 0.0;
   bool committed = false;
 
+  // The file, waiting for its creation the first time it is needed (a block handed on, or the
+  // commit); an error of the creation surfaces here. Called on the thread that runs the simulation.
+  ResultsFile& createdFile() {
+    if (creation.valid()) {
+      Stopwatch waiting;
+      file = creation.get();
+      simulation.noteStageSeconds("results_file_create", creationSeconds);
+      simulation.noteStageSeconds("results_file_wait", waiting.seconds());
+    }
+    return *file;
+  }
+
   void discard() {
+    if (creation.valid()) {
+      // The creating thread must be done (and its file closed) before the file is removed.
+      try {
+        file = creation.get();
+      } catch (...) {  // the run already failed, or failed to start: that error is the one reported
+      }
+    }
     file.reset();  // closes the HDF5 file before it is removed
     paths.removeTemporaries();
     removeCreatedDirectories(directory, createdDirectory);
@@ -105,7 +130,7 @@ struct StreamedRunOutputs::State {
 };
 
 StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string& directory)
-    : state_(new State{simulation, fs::path(directory), OutputPaths(fs::path(directory)), {}, nullptr, false}) {
+    : state_(new State{simulation, fs::path(directory), OutputPaths(fs::path(directory)), {}, nullptr, {}, 0.0, false}) {
   try {
     reportingOutputErrors(state_->paths, [&] {
       Stopwatch stopwatch;
@@ -113,9 +138,27 @@ StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string
       // Streaming first, so that reading the layout below hands no rows to memory on the way.
       simulation.streamRecordingTo(*this);
       const Recording& recording = simulation.recording();
-      state_->file = std::make_unique<ResultsFile>(simulation, state_->paths.resultsTemporary.string(),
-                                                   recording.plannedSamples, recording.plannedProfileRows);
-      simulation.noteStageSeconds("results_file_create", stopwatch.seconds());
+      State& state = *state_;
+      auto create = [&state, &simulation, &recording] {
+        Stopwatch creating;
+        auto file = std::make_unique<ResultsFile>(simulation, recording, state.paths.resultsTemporary.string(),
+                                                  recording.plannedSamples, recording.plannedProfileRows);
+        state.creationSeconds = creating.seconds();
+        return file;
+      };
+      // Creating results.h5 is serial HDF5 work, one object at a time (1.1 s for the 46 000 series
+      // of a 10 226-pipe network, as long as 10 s of its stepping on one thread). When the run
+      // leaves a hardware thread idle, the file is created on it while the run steps; the first
+      // block handed on, or the commit, waits for it. Otherwise (every core steps) it is created
+      // here, before the run, as a thread of its own would only take a core from the stepping.
+      const unsigned hardwareThreads = std::thread::hardware_concurrency();
+      if (static_cast<unsigned>(simulation.threads()) < hardwareThreads) {
+        state.creation = std::async(std::launch::async, create);
+      } else {
+        state.file = create();
+        simulation.noteStageSeconds("results_file_create", stopwatch.seconds());
+        simulation.noteStageSeconds("results_file_wait", 0.0);
+      }
     });
   } catch (...) {
     state_->discard();
@@ -128,11 +171,11 @@ StreamedRunOutputs::~StreamedRunOutputs() {
 }
 
 void StreamedRunOutputs::appendSamples(const SampleBlock& block) {
-  reportingOutputErrors(state_->paths, [&] { state_->file->appendSamples(block); });
+  reportingOutputErrors(state_->paths, [&] { state_->createdFile().appendSamples(block); });
 }
 
 void StreamedRunOutputs::appendProfile(const ProfileBlock& block) {
-  reportingOutputErrors(state_->paths, [&] { state_->file->appendProfile(block); });
+  reportingOutputErrors(state_->paths, [&] { state_->createdFile().appendProfile(block); });
 }
 
 void StreamedRunOutputs::commit() {
@@ -141,8 +184,9 @@ void StreamedRunOutputs::commit() {
     throw std::logic_error("StreamedRunOutputs::commit: the run has not taken exactly its planned steps");
   }
   reportingOutputErrors(state_->paths, [&] {
+    ResultsFile& file = state_->createdFile();
     Stopwatch stopwatch;
-    state_->file->finish(state_->simulation.recording());
+    file.finish(state_->simulation.recording());
     state_->file.reset();
     state_->simulation.noteStageSeconds("results_file_finish", stopwatch.seconds());
     writeSummaryAndRename(state_->simulation, state_->paths);

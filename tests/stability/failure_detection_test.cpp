@@ -135,7 +135,9 @@ TEST(FailureDetection, StreamedOutputsOfAFailedRunAreRemoved) {
   Simulation simulation(testing::networkFromText(kDiverging));
   {
     StreamedRunOutputs outputs(simulation, out.string());
-    EXPECT_TRUE(fs::exists(out / ".results.h5.partial"));
+    // The directory now exists; results.h5's temporary file exists too, or is being created on a
+    // thread of its own alongside the run (results_writer.cpp), which the removal waits for.
+    EXPECT_TRUE(fs::exists(out));
     EXPECT_THROW(simulation.run(), NumericalFailure);
   }
   EXPECT_FALSE(fs::exists(out));

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -242,6 +243,65 @@ TEST(StreamedResults, TwoRunsOfANetworkWriteTheSameBytes) {
   fs::remove_all(directory);
 }
 
+// results.h5 is created on a thread of its own while the run steps when the run leaves a hardware
+// thread idle, and before the run when every hardware thread steps (results_writer.cpp). Both ways
+// write the same bytes: the 182-pipe grid on one thread (alongside) and on all hardware threads
+// (before), which the thread count does not change (determinism_test.cpp).
+TEST(StreamedResults, FileCreatedAlongsideTheRunIsTheFileCreatedBeforeIt) {
+  const unsigned hardwareThreads = std::thread::hardware_concurrency();
+  if (hardwareThreads < 2) GTEST_SKIP() << "one hardware thread: the file is always created before the run";
+  const fs::path directory = scratchDirectory("alongside");
+  std::string bytes[2];
+  for (int run = 0; run < 2; ++run) {
+    NetworkDefinition grid = loadNetworkFile(testing::sourcePath("networks/large/grid_10x10.yaml"));
+    RunOverrides overrides;
+    overrides.duration = 0.2;
+    applyOverrides(grid, overrides);
+    Simulation simulation(std::move(grid));
+    simulation.setThreads(run == 0 ? 1 : static_cast<int>(hardwareThreads));
+    ASSERT_EQ(simulation.threads(), run == 0 ? 1 : static_cast<int>(hardwareThreads));
+    const fs::path out = directory / std::to_string(run);
+    StreamedRunOutputs outputs(simulation, out.string());
+    simulation.run();
+    outputs.commit();
+    std::ifstream file(out / "results.h5", std::ios::binary);
+    bytes[run].assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+  }
+  EXPECT_GT(bytes[0].size(), 100000u);
+  EXPECT_TRUE(bytes[0] == bytes[1]) << "the file created alongside the run differs from the one created before it";
+  fs::remove_all(directory);
+}
+
+// A results.h5 that cannot be created (its temporary name is taken by a directory) is an
+// OutputError, whether the file is created before the run or alongside it (then the error surfaces
+// at the first block handed on or at the commit), and nothing of the run is left behind.
+TEST(StreamedResults, AFileThatCannotBeCreatedIsAnOutputErrorAndLeavesNothing) {
+  const unsigned hardwareThreads = std::max(1u, std::thread::hardware_concurrency());
+  const fs::path directory = scratchDirectory("uncreatable");
+  for (int threads : {1, static_cast<int>(hardwareThreads)}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    NetworkDefinition grid = loadNetworkFile(testing::sourcePath("networks/large/grid_10x10.yaml"));
+    RunOverrides overrides;
+    overrides.duration = 0.2;
+    applyOverrides(grid, overrides);
+    Simulation simulation(std::move(grid));
+    simulation.setThreads(threads);
+    fs::create_directories(directory / ".results.h5.partial");
+    try {
+      StreamedRunOutputs outputs(simulation, directory.string());
+      simulation.run();
+      outputs.commit();
+      ADD_FAILURE() << "no error";
+    } catch (const OutputError& error) {
+      EXPECT_NE(std::string(error.what()).find("results.h5"), std::string::npos) << error.what();
+    }
+    EXPECT_FALSE(fs::exists(directory / "results.h5"));
+    EXPECT_FALSE(fs::exists(directory / "summary.json"));
+    EXPECT_FALSE(fs::exists(directory / ".summary.json.partial"));
+  }
+  fs::remove_all(directory);
+}
+
 // summary.json's stage_wall_seconds: every stage of the run once, in the order a run goes through
 // them whatever the order they were noted in, the stepping being the loop's wall_seconds.
 TEST(StreamedResults, SummaryTimesEveryStageInRunOrder) {
@@ -262,7 +322,7 @@ TEST(StreamedResults, SummaryTimesEveryStageInRunOrder) {
     EXPECT_GE(seconds.get<double>(), 0.0) << name;
   }
   const std::vector<std::string> expected{"load", "time_step_plan", "steady_state", "segments_and_nodes",
-                                          "results_file_create", "stepping", "results_file_finish"};
+                                          "results_file_create", "results_file_wait", "stepping", "results_file_finish"};
   EXPECT_EQ(names, expected);
   EXPECT_EQ(stages.at("load").get<double>(), 0.25);
   EXPECT_EQ(stages.at("stepping").get<double>(), summary.at("wall_seconds").get<double>());
