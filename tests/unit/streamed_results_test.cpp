@@ -243,6 +243,15 @@ TEST(StreamedResults, TwoRunsOfANetworkWriteTheSameBytes) {
   fs::remove_all(directory);
 }
 
+// The 182-pipe grid of networks/large, run for `duration` s.
+NetworkDefinition gridOf(double duration) {
+  NetworkDefinition grid = loadNetworkFile(testing::sourcePath("networks/large/grid_10x10.yaml"));
+  RunOverrides overrides;
+  overrides.duration = duration;
+  applyOverrides(grid, overrides);
+  return grid;
+}
+
 // results.h5 is created on a thread of its own while the run steps when the run leaves a hardware
 // thread idle, and before the run when every hardware thread steps (results_writer.cpp). Both ways
 // write the same bytes: the 182-pipe grid on one thread (alongside) and on all hardware threads
@@ -253,11 +262,7 @@ TEST(StreamedResults, FileCreatedAlongsideTheRunIsTheFileCreatedBeforeIt) {
   const fs::path directory = scratchDirectory("alongside");
   std::string bytes[2];
   for (int run = 0; run < 2; ++run) {
-    NetworkDefinition grid = loadNetworkFile(testing::sourcePath("networks/large/grid_10x10.yaml"));
-    RunOverrides overrides;
-    overrides.duration = 0.2;
-    applyOverrides(grid, overrides);
-    Simulation simulation(std::move(grid));
+    Simulation simulation(gridOf(0.2));
     simulation.setThreads(run == 0 ? 1 : static_cast<int>(hardwareThreads));
     ASSERT_EQ(simulation.threads(), run == 0 ? 1 : static_cast<int>(hardwareThreads));
     const fs::path out = directory / std::to_string(run);
@@ -280,11 +285,7 @@ TEST(StreamedResults, AFileThatCannotBeCreatedIsAnOutputErrorAndLeavesNothing) {
   const fs::path directory = scratchDirectory("uncreatable");
   for (int threads : {1, static_cast<int>(hardwareThreads)}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
-    NetworkDefinition grid = loadNetworkFile(testing::sourcePath("networks/large/grid_10x10.yaml"));
-    RunOverrides overrides;
-    overrides.duration = 0.2;
-    applyOverrides(grid, overrides);
-    Simulation simulation(std::move(grid));
+    Simulation simulation(gridOf(0.2));
     simulation.setThreads(threads);
     fs::create_directories(directory / ".results.h5.partial");
     try {
