@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <future>
+#include <system_error>
 #include <thread>
 
 #include "io/results_file.hpp"
@@ -147,14 +148,18 @@ StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string
         return file;
       };
       // Creating results.h5 is serial HDF5 work, one object at a time (1.1 s for the 46 000 series
-      // of a 10 226-pipe network, as long as 10 s of its stepping on one thread). When the run
+      // of a 10 226-pipe network, longer than 10 s of its stepping at dx = 10 m on one thread). When the run
       // leaves a hardware thread idle, the file is created on it while the run steps; the first
       // block handed on, or the commit, waits for it. Otherwise (every core steps) it is created
       // here, before the run, as a thread of its own would only take a core from the stepping.
       const unsigned hardwareThreads = std::thread::hardware_concurrency();
       if (static_cast<unsigned>(simulation.threads()) < hardwareThreads) {
-        state.creation = std::async(std::launch::async, create);
-      } else {
+        try {
+          state.creation = std::async(std::launch::async, create);
+        } catch (const std::system_error&) {  // no thread to be had: create it here, as below
+        }
+      }
+      if (!state.creation.valid()) {
         state.file = create();
         simulation.noteStageSeconds("results_file_create", stopwatch.seconds());
         simulation.noteStageSeconds("results_file_wait", 0.0);
