@@ -4,6 +4,12 @@
 
 #include <H5Cpp.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <exception>
 #include <fstream>
 #include <future>
 #include <system_error>
@@ -72,6 +78,14 @@ void removeCreatedDirectories(const fs::path& directory, const fs::path& outermo
   }
 }
 
+// Creates (truncates) the temporary results file, empty, and closes it: whether the directory
+// takes the file, known before a step is taken. Throws OutputError naming results.h5.
+void checkWritable(const OutputPaths& paths) {
+  const int descriptor = ::open(paths.resultsTemporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (descriptor < 0) throw OutputError("cannot write " + paths.results.string() + ": " + std::strerror(errno));
+  ::close(descriptor);
+}
+
 }  // namespace
 
 void writeRunOutputs(const Simulation& simulation, const std::string& directory) {
@@ -102,17 +116,24 @@ struct StreamedRunOutputs::State {
   // how long that took, written by that thread before it finishes.
   std::future<std::unique_ptr<ResultsFile>> creation;
   double creationSeconds = 0.0;
+  std::exception_ptr creationFailure;  // kept, so that every later use reports it again
   bool committed = false;
 
   // The file, waiting for its creation the first time it is needed (a block handed on, or the
-  // commit); an error of the creation surfaces here. Called on the thread that runs the simulation.
+  // commit); an error of the creation surfaces here, and again at every later call. Called on the
+  // thread that runs the simulation.
   ResultsFile& createdFile() {
     if (creation.valid()) {
       Stopwatch waiting;
-      file = creation.get();
+      try {
+        file = creation.get();
+      } catch (...) {
+        creationFailure = std::current_exception();
+      }
       simulation.noteStageSeconds("results_file_create", creationSeconds);
       simulation.noteStageSeconds("results_file_wait", waiting.seconds());
     }
+    if (creationFailure) std::rethrow_exception(creationFailure);
     return *file;
   }
 
@@ -131,14 +152,19 @@ struct StreamedRunOutputs::State {
 };
 
 StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string& directory)
-    : state_(new State{simulation, fs::path(directory), OutputPaths(fs::path(directory)), {}, nullptr, {}, 0.0, false}) {
+    : state_(new State{simulation, fs::path(directory), OutputPaths(fs::path(directory)), {}, nullptr, {}, 0.0, nullptr, false}) {
   try {
     reportingOutputErrors(state_->paths, [&] {
-      Stopwatch stopwatch;
       state_->createdDirectory = createDirectories(state_->directory);
+      // The temporary file is created here, empty, whoever fills it: an unwritable directory (or a
+      // directory of that name) is an error before the first step on either path below.
+      checkWritable(state_->paths);
       // Streaming first, so that reading the layout below hands no rows to memory on the way.
       simulation.streamRecordingTo(*this);
       const Recording& recording = simulation.recording();
+      // HDF5 (a thread-safe build) keeps its error printing per thread: off on this one too, which
+      // finishes the file.
+      H5::Exception::dontPrint();
       State& state = *state_;
       auto create = [&state, &simulation, &recording] {
         Stopwatch creating;
@@ -161,7 +187,7 @@ StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string
       }
       if (!state.creation.valid()) {
         state.file = create();
-        simulation.noteStageSeconds("results_file_create", stopwatch.seconds());
+        simulation.noteStageSeconds("results_file_create", state.creationSeconds);
         simulation.noteStageSeconds("results_file_wait", 0.0);
       }
     });

@@ -135,9 +135,9 @@ TEST(FailureDetection, StreamedOutputsOfAFailedRunAreRemoved) {
   Simulation simulation(testing::networkFromText(kDiverging));
   {
     StreamedRunOutputs outputs(simulation, out.string());
-    // The directory now exists; results.h5's temporary file exists too, or is being created on a
-    // thread of its own alongside the run (results_writer.cpp), which the removal waits for.
-    EXPECT_TRUE(fs::exists(out));
+    // The temporary file exists before the first step (its datasets may still be being made on a
+    // thread of its own alongside the run, results_writer.cpp; the removal waits for that).
+    EXPECT_TRUE(fs::exists(out / ".results.h5.partial"));
     EXPECT_THROW(simulation.run(), NumericalFailure);
   }
   EXPECT_FALSE(fs::exists(out));

@@ -259,6 +259,7 @@ NetworkDefinition gridOf(double duration) {
 TEST(StreamedResults, FileCreatedAlongsideTheRunIsTheFileCreatedBeforeIt) {
   const unsigned hardwareThreads = std::thread::hardware_concurrency();
   if (hardwareThreads < 2) GTEST_SKIP() << "one hardware thread: the file is always created before the run";
+  if (hardwareThreads > gridOf(0.2).pipes.size()) GTEST_SKIP() << "more hardware threads than the grid has pipes";
   const fs::path directory = scratchDirectory("alongside");
   std::string bytes[2];
   for (int run = 0; run < 2; ++run) {
@@ -278,8 +279,8 @@ TEST(StreamedResults, FileCreatedAlongsideTheRunIsTheFileCreatedBeforeIt) {
 }
 
 // A results.h5 that cannot be created (its temporary name is taken by a directory) is an
-// OutputError, whether the file is created before the run or alongside it (then the error surfaces
-// at the first block handed on or at the commit), and nothing of the run is left behind.
+// OutputError before the first step, whether the datasets are then made before the run or
+// alongside it, and nothing of the run is left behind.
 TEST(StreamedResults, AFileThatCannotBeCreatedIsAnOutputErrorAndLeavesNothing) {
   const unsigned hardwareThreads = std::max(1u, std::thread::hardware_concurrency());
   const fs::path directory = scratchDirectory("uncreatable");
@@ -290,9 +291,7 @@ TEST(StreamedResults, AFileThatCannotBeCreatedIsAnOutputErrorAndLeavesNothing) {
     fs::create_directories(directory / ".results.h5.partial");
     try {
       StreamedRunOutputs outputs(simulation, directory.string());
-      simulation.run();
-      outputs.commit();
-      ADD_FAILURE() << "no error";
+      ADD_FAILURE() << "no error before the run";
     } catch (const OutputError& error) {
       EXPECT_NE(std::string(error.what()).find("results.h5"), std::string::npos) << error.what();
     }
