@@ -9,8 +9,8 @@ namespace surge {
 
 // `rows` consecutive samples of every time series, column by column: series s holds its rows at
 // values + s·rowCapacity. rowCapacity is a stride, at least `rows` and possibly more than the rows a
-// block ever holds (the recorder pads its columns to whole cache lines). The series are, in order: time (s); the head of every node (m); per pipe
-// flowStart, flowEnd (m³/s), headStart, headEnd (m); per probe head (m), flow (m³/s); per inline
+// block ever holds (the recorder pads its columns to whole cache lines). The series are, in order:
+// time (s); the head of every node (m); per pipe flowStart, flowEnd (m³/s), headStart, headEnd (m); per probe head (m), flow (m³/s); per inline
 // valve (Recording::inlineValves) the downstream-side head (m) and the flow through it (m³/s).
 struct SampleBlock {
   std::size_t rows = 0;

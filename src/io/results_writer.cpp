@@ -110,13 +110,13 @@ struct StreamedRunOutputs::State {
   Simulation& simulation;
   fs::path directory;
   OutputPaths paths;
-  fs::path createdDirectory;
-  std::unique_ptr<ResultsFile> file;
+  fs::path createdDirectory{};
+  std::unique_ptr<ResultsFile> file{};
   // results.h5 while it is being created on a thread of its own (the constructor says when), and
   // how long that took, written by that thread before it finishes.
-  std::future<std::unique_ptr<ResultsFile>> creation;
+  std::future<std::unique_ptr<ResultsFile>> creation{};
   double creationSeconds = 0.0;
-  std::exception_ptr creationFailure;  // kept, so that every later use reports it again
+  std::exception_ptr creationFailure{};  // kept, so that every later use reports it again
   bool committed = false;
 
   // The file, waiting for its creation the first time it is needed (a block handed on, or the
@@ -138,12 +138,10 @@ struct StreamedRunOutputs::State {
   }
 
   void discard() {
-    if (creation.valid()) {
-      // The creating thread must be done (and its file closed) before the file is removed.
-      try {
-        file = creation.get();
-      } catch (...) {  // the run already failed, or failed to start: that error is the one reported
-      }
+    // The creating thread must be done (and its file closed) before the file is removed.
+    try {
+      if (creation.valid()) createdFile();
+    } catch (...) {  // the run already failed, or failed to start: that error is the one reported
     }
     file.reset();  // closes the HDF5 file before it is removed
     paths.removeTemporaries();
@@ -152,7 +150,7 @@ struct StreamedRunOutputs::State {
 };
 
 StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string& directory)
-    : state_(new State{simulation, fs::path(directory), OutputPaths(fs::path(directory)), {}, nullptr, {}, 0.0, nullptr, false}) {
+    : state_(new State{simulation, fs::path(directory), OutputPaths(fs::path(directory))}) {
   try {
     reportingOutputErrors(state_->paths, [&] {
       state_->createdDirectory = createDirectories(state_->directory);

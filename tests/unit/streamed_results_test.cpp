@@ -222,6 +222,15 @@ TEST(StreamedResults, ExactNumberOfRowsWhenTheRunIsNotWholeBlocks) {
   fs::remove_all(directory);
 }
 
+// Streams `simulation`'s run into `out` and returns the bytes of the committed results.h5.
+std::string streamedFileBytes(Simulation& simulation, const fs::path& out) {
+  StreamedRunOutputs outputs(simulation, out.string());
+  simulation.run();
+  outputs.commit();
+  std::ifstream file(out / "results.h5", std::ios::binary);
+  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+}
+
 // results.h5 carries no modification times, so the same run writes the same bytes: a file can be
 // compared with `cmp` or hashed in a regression suite.
 TEST(StreamedResults, TwoRunsOfANetworkWriteTheSameBytes) {
@@ -229,12 +238,7 @@ TEST(StreamedResults, TwoRunsOfANetworkWriteTheSameBytes) {
   std::string bytes[2];
   for (int run = 0; run < 2; ++run) {
     Simulation simulation(referenceRigWithProfile(0.05));
-    const fs::path out = directory / std::to_string(run);
-    StreamedRunOutputs outputs(simulation, out.string());
-    simulation.run();
-    outputs.commit();
-    std::ifstream file(out / "results.h5", std::ios::binary);
-    bytes[run].assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+    bytes[run] = streamedFileBytes(simulation, directory / std::to_string(run));
     // HDF5 keeps times in whole seconds: the second run starts in another second.
     if (run == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1100));
   }
@@ -266,12 +270,7 @@ TEST(StreamedResults, FileCreatedAlongsideTheRunIsTheFileCreatedBeforeIt) {
     Simulation simulation(gridOf(0.2));
     simulation.setThreads(run == 0 ? 1 : static_cast<int>(hardwareThreads));
     ASSERT_EQ(simulation.threads(), run == 0 ? 1 : static_cast<int>(hardwareThreads));
-    const fs::path out = directory / std::to_string(run);
-    StreamedRunOutputs outputs(simulation, out.string());
-    simulation.run();
-    outputs.commit();
-    std::ifstream file(out / "results.h5", std::ios::binary);
-    bytes[run].assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+    bytes[run] = streamedFileBytes(simulation, directory / std::to_string(run));
   }
   EXPECT_GT(bytes[0].size(), 100000u);
   EXPECT_TRUE(bytes[0] == bytes[1]) << "the file created alongside the run differs from the one created before it";
