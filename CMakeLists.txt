@@ -51,6 +51,7 @@ add_library(surge
   src/io/diagnostics.cpp
   src/io/yaml_loader.cpp
   src/io/results_writer.cpp
+  src/io/file_thread.cpp
   src/io/results_file.cpp
   src/io/summary_writer.cpp
   src/model/network_definition.cpp

@@ -23,18 +23,22 @@ class OutputError : public std::runtime_error {
 void writeRunOutputs(const Simulation& simulation, const std::string& directory);
 
 // Streams DIR/results.h5 while `simulation` runs (what `surge run` does): the file is created under
-// the temporary name DIR/.results.h5.partial (checked writable before the first step; its groups,
-// datasets and attributes are made before the first step, or alongside the stepping on a hardware
-// thread the run leaves idle), every recorder block is appended as it fills, and commit() adds the
-// envelopes, writes summary.json and renames both. Destroyed without commit() (a NumericalFailure,
-// any exception), it removes the temporary files, and DIR itself when it created it, so no partial
-// or corrupt output is left behind. Must be created before the first step; `simulation` must
-// outlive it (its destructor may wait for the creating thread, which reads the simulation). Throws
-// OutputError, also from the first block handed on or from commit() when the creation alongside
-// failed (e.g. a full disk).
+// the temporary name DIR/.results.h5.partial (checked writable before the first step), every
+// recorder block is appended as it fills, and commit() adds the envelopes, writes summary.json and
+// renames both. When the run leaves a hardware thread idle (FileWork::alongsideWhenIdle), the file's
+// groups, datasets and attributes are made, and its blocks written from copies, on that thread
+// while the run steps; otherwise on the run's thread, the datasets before the first step.
+// Destroyed without commit() (a NumericalFailure, any exception), it removes the temporary files,
+// and DIR itself when it created it, so no partial or corrupt output is left behind. Must be
+// created before the first step; `simulation` must outlive it (its destructor may wait for the
+// file's thread, which reads the simulation). Throws OutputError, also from a block handed on or
+// from commit() when the work on the file's thread failed (e.g. a full disk): the next block after
+// the failure, or the commit, reports it.
+enum class FileWork { alongsideWhenIdle, onRunThread };
+
 class StreamedRunOutputs final : public RecordingSink {
  public:
-  StreamedRunOutputs(Simulation& simulation, const std::string& directory);
+  StreamedRunOutputs(Simulation& simulation, const std::string& directory, FileWork work = FileWork::alongsideWhenIdle);
   ~StreamedRunOutputs() override;
   StreamedRunOutputs(const StreamedRunOutputs&) = delete;
   StreamedRunOutputs& operator=(const StreamedRunOutputs&) = delete;

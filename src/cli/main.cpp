@@ -1,6 +1,7 @@
 // The `surge` command line: run, check, study and compare network files (docs/cli.md).
 // Exit codes: 0 success, 1 bad input, 2 usage error, 3 numerical failure, 4 cannot write output.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -181,8 +182,14 @@ int main(int argc, char** argv) {
     std::cerr << "surge: error: " << error.what() << "\n";
     return kExitNumerical;
   } catch (const surge::OutputError& error) {
+    // The outputs are removed already (StreamedRunOutputs' destructor ran during the unwinding).
+    // The process ends here, without the exit handlers: when one of HDF5's own writes failed (a
+    // full disk while results.h5 is created or closed), HDF5 1.10 cannot close the file, and its
+    // termination at exit then crashes on it (a segmentation fault instead of this exit code).
     std::cerr << "surge: error: " << error.what() << "\n";
-    return kExitOutput;
+    std::cout.flush();
+    std::cerr.flush();
+    std::_Exit(kExitOutput);
   }
   return 0;
 }

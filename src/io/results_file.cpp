@@ -16,17 +16,45 @@
 #include <cerrno>
 #include <cstring>
 #include <map>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace surge {
 namespace {
 
+// The system's reason for the innermost failure on this thread's HDF5 error stack ("No space left on
+// device", "File too large"), which the sec2 driver records in its message as error message = '…';
+// empty when there is none.
+std::string systemCauseOnErrorStack() {
+  std::string cause;
+  auto visit = [](unsigned, const H5E_error2_t* error, void* data) -> herr_t {
+    std::string& found = *static_cast<std::string*>(data);
+    const std::string description = error->desc ? error->desc : "";
+    const std::string marker = "error message = '";
+    const std::size_t begin = description.find(marker);
+    if (found.empty() && begin != std::string::npos) {
+      const std::size_t end = description.find('\'', begin + marker.size());
+      found = description.substr(begin + marker.size(), end == std::string::npos ? std::string::npos : end - begin - marker.size());
+    }
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, visit, &cause);
+  return cause;
+}
+
+// What an HDF5 call that failed is reported with: read at once, before another HDF5 call (the
+// closing of the objects in scope, as the exception unwinds) clears the error stack.
+std::string refusal() {
+  const std::string cause = systemCauseOnErrorStack();
+  return cause.empty() ? "the HDF5 library refused it" : "the HDF5 library refused it: " + cause;
+}
+
 // An HDF5 identifier closed when it goes out of scope.
 class Handle {
  public:
   Handle(hid_t id, herr_t (*close)(hid_t), const char* what) : id_(id), close_(close) {
-    if (id < 0) throw H5::Exception(what, "the HDF5 library refused it");
+    if (id < 0) throw H5::Exception(what, refusal());
   }
   ~Handle() { close_(id_); }
   Handle(const Handle&) = delete;
@@ -39,8 +67,18 @@ class Handle {
 };
 
 void check(herr_t status, const char* what) {
-  if (status < 0) throw H5::Exception(what, "the HDF5 library refused it");
+  if (status < 0) throw H5::Exception(what, refusal());
 }
+
+// The file's identifier, closed when it goes out of scope. Not H5::H5File: when a write of the file
+// failed, HDF5 1.10 cannot close it (H5Fclose fails and leaves it open), and H5File's destructor
+// then prints to the standard error; here that failure is silent, the error having been reported.
+struct FileIdentifier {
+  hid_t id = H5I_INVALID_HID;
+  ~FileIdentifier() {
+    if (id >= 0) H5Fclose(id);
+  }
+};
 
 // What every object of the file is made with, made once.
 struct ObjectFactory {
@@ -156,7 +194,7 @@ struct ProfileDatasets {
 }  // namespace
 
 struct ResultsFile::Datasets {
-  H5::H5File file;
+  FileIdentifier file;
   ObjectFactory factory;
   int descriptor = -1;                    // the same file, for the blocks' raw bytes
   std::vector<AppendableDataset> series;  // in SampleBlock's series order
@@ -170,10 +208,15 @@ struct ResultsFile::Datasets {
 ResultsFile::ResultsFile(const Simulation& simulation, const Recording& recording, const std::string& path,
                          std::size_t samples, std::size_t profileRows)
     : datasets_(std::make_unique<Datasets>()) {
+  create(simulation, recording, path, samples, profileRows);
+}
+
+void ResultsFile::create(const Simulation& simulation, const Recording& recording, const std::string& path,
+                         std::size_t samples, std::size_t profileRows) {
   const NetworkDefinition& network = simulation.network();
   const hsize_t sampleRows = samples;
   H5::Exception::dontPrint();
-  H5::H5File& file = datasets_->file;
+  FileIdentifier& file = datasets_->file;
   ObjectFactory& factory = datasets_->factory;
   // A small metadata cache: the file's metadata is written once (the datasets are created up front
   // and each block only writes data), so HDF5's default adaptive cache of up to 32 MB, which grows
@@ -187,11 +230,12 @@ ResultsFile::ResultsFile(const Simulation& simulation, const Recording& recordin
   cache.min_size = std::size_t{1} << 20;
   cache.max_size = std::size_t{4} << 20;
   H5Pset_mdc_config(access.getId(), &cache);
-  file = H5::H5File(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
+  file.id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.getId());
+  if (file.id < 0) throw H5::FileIException("H5Fcreate", refusal());
   datasets_->descriptor = open(path.c_str(), O_WRONLY | O_CLOEXEC);
   if (datasets_->descriptor < 0) throw H5::FileIException("open", std::string("cannot open for writing: ") + std::strerror(errno));
   std::vector<AppendableDataset>& series = datasets_->series;
-  const hid_t root = file.getId();
+  const hid_t root = file.id;
   factory.writeString(root, "surge_version", SURGE_VERSION);
   factory.writeString(root, "network_name", network.name);
   factory.writeString(root, "network_file", network.sourceFile);
@@ -247,7 +291,7 @@ ResultsFile::ResultsFile(const Simulation& simulation, const Recording& recordin
                                    AppendableDataset(factory, group.get(), "flow", "m^3/s", profileRows, points)});
   }
   // Everything HDF5 holds goes to the file before the first block is written around it.
-  file.flush(H5F_SCOPE_LOCAL);
+  check(H5Fflush(file.id, H5F_SCOPE_LOCAL), "H5Fflush");
 }
 
 ResultsFile::~ResultsFile() = default;
@@ -266,7 +310,11 @@ void ResultsFile::appendProfile(const ProfileBlock& block) {
 }
 
 void ResultsFile::finish(const Recording& recording) {
-  H5::H5File& file = datasets_->file;
+  finishFile(recording);
+}
+
+void ResultsFile::finishFile(const Recording& recording) {
+  FileIdentifier& file = datasets_->file;
   ObjectFactory& factory = datasets_->factory;
   bool complete = true;
   for (const AppendableDataset& series : datasets_->series) complete = complete && series.complete();
@@ -276,7 +324,7 @@ void ResultsFile::finish(const Recording& recording) {
     throw H5::FileIException("finish", std::string("cannot write the blocks: ") + std::strerror(errno));
   }
   if (!recording.envelopes.empty()) {
-    Handle pipes(H5Gopen2(file.getId(), "pipes", H5P_DEFAULT), H5Gclose, "H5Gopen2");
+    Handle pipes(H5Gopen2(file.id, "pipes", H5P_DEFAULT), H5Gclose, "H5Gopen2");
     for (const Recording::Envelope& envelope : recording.envelopes) {
       Handle pipe(H5Gopen2(pipes.get(), datasets_->pipeNames[envelope.pipe].c_str(), H5P_DEFAULT), H5Gclose, "H5Gopen2");
       Handle group(factory.createGroup(pipe.get(), "envelope"), H5Gclose, "H5Gcreate2");
@@ -287,7 +335,7 @@ void ResultsFile::finish(const Recording& recording) {
   }
   datasets_->series.clear();
   datasets_->profiles.clear();
-  file.close();
+  check(H5Fclose(std::exchange(file.id, H5I_INVALID_HID)), "H5Fclose");
 }
 
 }  // namespace surge

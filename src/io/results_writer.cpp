@@ -9,12 +9,13 @@
 
 #include <cerrno>
 #include <cstring>
+#include <memory>
 #include <exception>
 #include <fstream>
-#include <future>
 #include <system_error>
 #include <thread>
 
+#include "io/file_thread.hpp"
 #include "io/results_file.hpp"
 #include "simulation/recorder.hpp"
 #include "util/stopwatch.hpp"
@@ -106,50 +107,45 @@ void writeRunOutputs(const Simulation& simulation, const std::string& directory)
   }
 }
 
+// Copies of blocks on their way to the file's thread may hold this much memory before the run's
+// thread waits for that thread's writes; a larger block is written on the run's thread (its copy
+// would double the largest buffer of a large network, for a write that is short beside the steps
+// that fill such a block).
+constexpr std::size_t kQueuedCopiesLimitBytes = std::size_t{64} << 20;
+
 struct StreamedRunOutputs::State {
   Simulation& simulation;
   fs::path directory;
   OutputPaths paths;
   fs::path createdDirectory{};
   std::unique_ptr<ResultsFile> file{};
-  // results.h5 while it is being created on a thread of its own (the constructor says when), and
-  // how long that took, written by that thread before it finishes.
-  std::future<std::unique_ptr<ResultsFile>> creation{};
-  double creationSeconds = 0.0;
-  std::exception_ptr creationFailure{};  // kept, so that every later use reports it again
+  double creationSeconds = 0.0;  // written by whichever thread creates the file
+  // The thread that creates the file and writes its blocks, when the run leaves one idle; declared
+  // after `file`, which its tasks use, so that it is stopped first.
+  std::unique_ptr<FileThread> fileThread{};
   bool committed = false;
 
-  // The file, waiting for its creation the first time it is needed (a block handed on, or the
-  // commit); an error of the creation surfaces here, and again at every later call. Called on the
-  // thread that runs the simulation.
-  ResultsFile& createdFile() {
-    if (creation.valid()) {
-      Stopwatch waiting;
-      try {
-        file = creation.get();
-      } catch (...) {
-        creationFailure = std::current_exception();
-      }
-      simulation.noteStageSeconds("results_file_create", creationSeconds);
-      simulation.noteStageSeconds("results_file_wait", waiting.seconds());
-    }
-    if (creationFailure) std::rethrow_exception(creationFailure);
+  // The file once every task of the file's thread has run; a failure of that thread surfaces here,
+  // and again at every later call. Called on the thread that runs the simulation.
+  ResultsFile& fileWithEveryBlock() {
+    if (fileThread) fileThread->finish();
     return *file;
   }
 
+  // Whether `bytes` of block go to the file's thread (as a copy) rather than being written here.
+  bool copies(std::size_t bytes) const { return fileThread && bytes <= kQueuedCopiesLimitBytes; }
+
   void discard() {
-    // The creating thread must be done (and its file closed) before the file is removed.
-    try {
-      if (creation.valid()) createdFile();
-    } catch (...) {  // the run already failed, or failed to start: that error is the one reported
-    }
+    // The file's thread must be done (and the file closed) before the file is removed: the task
+    // running is waited for, the others dropped.
+    fileThread.reset();
     file.reset();  // closes the HDF5 file before it is removed
     paths.removeTemporaries();
     removeCreatedDirectories(directory, createdDirectory);
   }
 };
 
-StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string& directory)
+StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string& directory, FileWork work)
     : state_(new State{simulation, fs::path(directory), OutputPaths(fs::path(directory))}) {
   try {
     reportingOutputErrors(state_->paths, [&] {
@@ -166,25 +162,28 @@ StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string
       State& state = *state_;
       auto create = [&state, &simulation, &recording] {
         Stopwatch creating;
-        auto file = std::make_unique<ResultsFile>(simulation, recording, state.paths.resultsTemporary.string(),
-                                                  recording.plannedSamples, recording.plannedProfileRows);
+        state.file = std::make_unique<ResultsFile>(simulation, recording, state.paths.resultsTemporary.string(),
+                                                   recording.plannedSamples, recording.plannedProfileRows);
         state.creationSeconds = creating.seconds();
-        return file;
       };
       // Creating results.h5 is serial HDF5 work, one object at a time (1.1 s for the 46 000 series
-      // of a 10 226-pipe network, longer than 10 s of its stepping at dx = 10 m on one thread). When the run
-      // leaves a hardware thread idle, the file is created on it while the run steps; the first
-      // block handed on, or the commit, waits for it. Otherwise (every core steps) it is created
-      // here, before the run, as a thread of its own would only take a core from the stepping.
+      // of a 10 226-pipe network, longer than 10 s of its stepping at dx = 10 m on one thread), and
+      // each block written is system calls and the kernel's page-cache work (10 % of the reference
+      // rig's stepping when it is sampled at every step). When the run leaves a hardware thread
+      // idle, both are done on it while the run steps. Otherwise (every core steps) the file is
+      // created here, before the run, and the blocks written as they fill, as a thread of their
+      // own would only take a core from the stepping.
       const unsigned hardwareThreads = std::thread::hardware_concurrency();
-      if (static_cast<unsigned>(simulation.threads()) < hardwareThreads) {
+      if (work == FileWork::alongsideWhenIdle && static_cast<unsigned>(simulation.threads()) < hardwareThreads) {
         try {
-          state.creation = std::async(std::launch::async, create);
-        } catch (const std::system_error&) {  // no thread to be had: create it here, as below
+          state.fileThread = std::make_unique<FileThread>(kQueuedCopiesLimitBytes);
+        } catch (const std::system_error&) {  // no thread to be had: everything on this one, as below
         }
       }
-      if (!state.creation.valid()) {
-        state.file = create();
+      if (state.fileThread) {
+        state.fileThread->submit(create, 0);
+      } else {
+        create();
         simulation.noteStageSeconds("results_file_create", state.creationSeconds);
         simulation.noteStageSeconds("results_file_wait", 0.0);
       }
@@ -199,12 +198,47 @@ StreamedRunOutputs::~StreamedRunOutputs() {
   if (!state_->committed) state_->discard();
 }
 
+// A block handed on is valid only during the call (recording_sink.hpp): for the file's thread it is
+// copied, its columns packed (rowCapacity = rows), into memory the task owns.
 void StreamedRunOutputs::appendSamples(const SampleBlock& block) {
-  reportingOutputErrors(state_->paths, [&] { state_->createdFile().appendSamples(block); });
+  reportingOutputErrors(state_->paths, [&] {
+    State& state = *state_;
+    const std::size_t series = SampleBlock::seriesCount(block.nodes, block.pipes, block.probes, block.inlineValves);
+    const std::size_t doubles = series * block.rows;
+    if (!state.copies(doubles * sizeof(double))) {
+      state.fileWithEveryBlock().appendSamples(block);
+      return;
+    }
+    std::shared_ptr<double[]> values(new double[doubles]);
+    for (std::size_t s = 0; s < series; ++s) {
+      std::memcpy(values.get() + s * block.rows, block.series(s), block.rows * sizeof(double));
+    }
+    SampleBlock copy = block;
+    copy.rowCapacity = block.rows;
+    copy.values = values.get();
+    state.fileThread->submit([&state, copy, values] { state.file->appendSamples(copy); }, doubles * sizeof(double));
+  });
 }
 
 void StreamedRunOutputs::appendProfile(const ProfileBlock& block) {
-  reportingOutputErrors(state_->paths, [&] { state_->createdFile().appendProfile(block); });
+  reportingOutputErrors(state_->paths, [&] {
+    State& state = *state_;
+    const std::size_t field = block.rows * block.points;  // doubles of the head, and of the flow
+    const std::size_t doubles = block.rows + 2 * field;
+    if (!state.copies(doubles * sizeof(double))) {
+      state.fileWithEveryBlock().appendProfile(block);
+      return;
+    }
+    std::shared_ptr<double[]> values(new double[doubles]);
+    std::memcpy(values.get(), block.time, block.rows * sizeof(double));
+    std::memcpy(values.get() + block.rows, block.head, field * sizeof(double));
+    std::memcpy(values.get() + block.rows + field, block.flow, field * sizeof(double));
+    ProfileBlock copy = block;
+    copy.time = values.get();
+    copy.head = copy.time + block.rows;
+    copy.flow = copy.head + field;
+    state.fileThread->submit([&state, copy, values] { state.file->appendProfile(copy); }, doubles * sizeof(double));
+  });
 }
 
 void StreamedRunOutputs::commit() {
@@ -213,10 +247,16 @@ void StreamedRunOutputs::commit() {
     throw std::logic_error("StreamedRunOutputs::commit: the run has not taken exactly its planned steps");
   }
   reportingOutputErrors(state_->paths, [&] {
-    ResultsFile& file = state_->createdFile();
+    State& state = *state_;
+    ResultsFile& file = state.fileWithEveryBlock();  // the file made, and the stepping's blocks written
+    if (state.fileThread) {
+      state.simulation.noteStageSeconds("results_file_create", state.creationSeconds);
+      state.simulation.noteStageSeconds("results_file_wait", state.fileThread->waitedSeconds());
+      state.fileThread.reset();  // idle now: the rest is written here
+    }
     Stopwatch stopwatch;
-    file.finish(state_->simulation.recording());
-    state_->file.reset();
+    file.finish(state.simulation.recording());  // recording() hands the last block on first
+    state.file.reset();
     state_->simulation.noteStageSeconds("results_file_finish", stopwatch.seconds());
     writeSummaryAndRename(state_->simulation, state_->paths);
   });

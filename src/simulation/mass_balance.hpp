@@ -2,8 +2,8 @@
 // water, so the network balance is the sum over pipes of
 //   e_p(t) = [V_p(t) − V_p(0)] − ∫_0^t (Q_start − Q_end) dt,   V_p = ∫ (g A / c²) H dx,
 // the stored (compressed) volume of the elastic model. The inflow integral uses the trapezoidal rule
-// in time at every step; V (trapezoidal in x) at sampled steps at least 16 steps apart and the last
-// (simulation.cpp). The scheme is not
+// in time at every step; V (trapezoidal in x) every 16 steps and at the last, whatever the sampling
+// of the series (simulation.cpp). The scheme is not
 // written in conservative form, so e is a discretisation error, reported rather than assumed zero.
 #pragma once
 

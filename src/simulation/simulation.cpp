@@ -93,8 +93,6 @@ struct Simulation::Impl {
     nodeHead = steady.nodeHead;
     headBound = runawayHeadBound();
     recorder = std::make_unique<Recorder>(network, plan);
-    const long sampleStride = recorder->sampleStride();
-    balanceStride = sampleStride * ((kMinimumBalanceStride + sampleStride - 1) / sampleStride);
     std::vector<double> storage;  // g A Δx / c² per pipe: stored volume per metre of head and reach
     for (std::size_t p = 0; p < network.pipes.size(); ++p) {
       const double d = network.pipes[p].diameter, c = plan.pipes[p].waveSpeed;
@@ -410,13 +408,13 @@ struct Simulation::Impl {
       nodeHead[node.node] = solveInlineValve(node, valveOpening(*node.maneuver, time), r, states);
     }
   }
-  // The mass balance compares stored volumes at every sampled step that is a multiple of
-  // balanceStride and at the last one. Summing the stored volume is a pass over every grid
-  // point, so at every step it cost as much as the envelope (9 % of the reference run when the
-  // series were sampled every step); every 16 steps or more it is below 1 %.
-  static constexpr long kMinimumBalanceStride = 16;
-  long balanceStride = 1;  // set once the recorder's sampling stride is known
-  bool balanceEvaluatedAt(long newStep) const { return newStep % balanceStride == 0 || newStep == plan.steps; }
+  // The mass balance compares stored volumes every kBalanceStride steps and at the last one,
+  // whatever the sampling of the series. Summing the stored volume is a pass over every grid point,
+  // so at every step it cost as much as the envelope (9 % of the reference run); every 16 steps it is
+  // below 1 %. (It was tied to the sampled steps, so that a run sampled at every step paid it 200
+  // times more often than one sampled at its ends only, and reported a maximum over other steps.)
+  static constexpr long kBalanceStride = 16;
+  bool balanceEvaluatedAt(long newStep) const { return newStep % kBalanceStride == 0 || newStep == plan.steps; }
   // The pipe stage, in one pass per pipe while its data is in cache: advance the interior, apply the
   // pipe's pre-smoothing windows (in their listed order), measure it for the mass balance, form its
   // end relations for the next step's node solves (they depend only on its new state), and record

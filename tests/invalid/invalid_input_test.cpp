@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -333,8 +335,9 @@ struct CommandResult {
 std::string quoted(const std::string& word) { return "'" + word + "'"; }
 
 // Runs `surge <arguments>` through the shell, keeping standard error and dropping standard output.
-CommandResult runSurge(const std::string& arguments) {
-  const std::string command = quoted(SURGE_BINARY) + " " + arguments + " 2>&1 1>/dev/null";
+// `shellPrefix`: shell commands run first, in the same shell (e.g. a ulimit).
+CommandResult runSurge(const std::string& arguments, const std::string& shellPrefix = "") {
+  const std::string command = shellPrefix + quoted(SURGE_BINARY) + " " + arguments + " 2>&1 1>/dev/null";
   CommandResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) {
@@ -417,6 +420,30 @@ TEST(InvalidInputCommandLine, RunOfAGoodFileWritesItsOutputs) {
   EXPECT_EQ(result.exitStatus, 0) << result.standardError;
   EXPECT_TRUE(fs::exists(out.path() / "results.h5"));
   EXPECT_TRUE(fs::exists(out.path() / "summary.json"));
+}
+
+// An output that cannot be written during the run is exit 4 with the system's reason, and nothing is
+// left behind: here a file-size limit of 256 KB (`ulimit -f`, SIGXFSZ ignored so that writes fail
+// with EFBIG as on a full disk) on the rig sampled at every step (8 MB of series). The limit stops
+// HDF5's own writes while results.h5 is created: HDF5 1.10 can then not close the file, and its
+// termination at exit used to crash (exit by signal 11) after the error was reported. One thread
+// (the file made on the idle hardware thread) and two (on the run's thread; the rig has one pipe,
+// so it runs on one thread either way).
+TEST(InvalidInputCommandLine, AnUnwritableResultsFileExitsFourAndLeavesNothing) {
+  for (const char* threads : {"1", "2"}) {
+    SCOPED_TRACE(std::string("--threads ") + threads);
+    const TemporaryDirectory parent("run_file_size");
+    const fs::path out = parent.path() / "out";
+    const CommandResult result = runSurge("run " + quoted(sourcePath("networks/martins2016_test1.yaml")) +
+                                              " --quiet --sampling-interval 1e-9 --threads " + threads + " --out " +
+                                              quoted(out.string()),
+                                          "ulimit -f 256; trap '' XFSZ; ");
+    EXPECT_EQ(result.exitStatus, 4) << result.standardError;
+    EXPECT_NE(result.standardError.find("cannot write " + (out / "results.h5").string()), std::string::npos) << result.standardError;
+    EXPECT_NE(result.standardError.find(std::strerror(EFBIG)), std::string::npos) << result.standardError;
+    EXPECT_EQ(result.standardError.find("H5F"), std::string::npos) << "HDF5 printed: " << result.standardError;
+    EXPECT_FALSE(fs::exists(out)) << "the failed run left " << out;
+  }
 }
 
 // A sampling interval must be a positive number of seconds: a usage error (exit 2) naming the option.

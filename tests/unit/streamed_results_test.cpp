@@ -4,10 +4,14 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -223,8 +227,8 @@ TEST(StreamedResults, ExactNumberOfRowsWhenTheRunIsNotWholeBlocks) {
 }
 
 // Streams `simulation`'s run into `out` and returns the bytes of the committed results.h5.
-std::string streamedFileBytes(Simulation& simulation, const fs::path& out) {
-  StreamedRunOutputs outputs(simulation, out.string());
+std::string streamedFileBytes(Simulation& simulation, const fs::path& out, FileWork work = FileWork::alongsideWhenIdle) {
+  StreamedRunOutputs outputs(simulation, out.string(), work);
   simulation.run();
   outputs.commit();
   std::ifstream file(out / "results.h5", std::ios::binary);
@@ -274,6 +278,70 @@ TEST(StreamedResults, FileCreatedAlongsideTheRunIsTheFileCreatedBeforeIt) {
   }
   EXPECT_GT(bytes[0].size(), 100000u);
   EXPECT_TRUE(bytes[0] == bytes[1]) << "the file created alongside the run differs from the one created before it";
+  fs::remove_all(directory);
+}
+
+// The reference rig sampled at every step, with its profile, for `duration` s: many blocks handed on
+// while it steps (62 500 rows a second, 1024 a block).
+NetworkDefinition referenceRigSampledEveryStep(double duration) {
+  NetworkDefinition network = referenceRigWithProfile(duration);
+  RunOverrides overrides;
+  overrides.samplingInterval = 1e-9;
+  applyOverrides(network, overrides);
+  return network;
+}
+
+// With a hardware thread idle, the blocks go to the file's thread as copies and are written there
+// while the run steps (results_writer.cpp); written on the run's thread instead, they make the same
+// bytes: the rig, one pipe, runs on one thread either way.
+TEST(StreamedResults, BlocksWrittenAlongsideTheRunAreTheBlocksWrittenOnItsThread) {
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one hardware thread: blocks are always written by the run";
+  const fs::path directory = scratchDirectory("blocks_alongside");
+  std::string bytes[2];
+  for (const FileWork work : {FileWork::alongsideWhenIdle, FileWork::onRunThread}) {
+    Simulation simulation(referenceRigSampledEveryStep(0.2));
+    const int run = work == FileWork::alongsideWhenIdle ? 0 : 1;
+    bytes[run] = streamedFileBytes(simulation, directory / std::to_string(run), work);
+    EXPECT_EQ(simulation.recording().sampleRowsPerBlock, 1024u);
+    EXPECT_EQ(simulation.recording().plannedSamples, 12501u);  // 12 blocks handed on during the run, and the last
+  }
+  EXPECT_GT(bytes[0].size(), 500000u);
+  EXPECT_TRUE(bytes[0] == bytes[1]) << "the blocks written on the file's thread differ";
+  fs::remove_all(directory);
+}
+
+// A write that fails in the middle of the run (here past a file-size limit, RLIMIT_FSIZE, set once
+// the run has taken 3000 steps; a full disk fails the same way) is an OutputError naming results.h5,
+// from the block after it or from commit(), on the run's thread or the file's; and nothing of the
+// run is left behind.
+TEST(StreamedResults, AWriteThatFailsDuringTheRunIsAnOutputErrorAndLeavesNothing) {
+  const fs::path directory = scratchDirectory("write_fails");
+  rlimit unlimited{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &unlimited), 0);
+  // Past the limit a write fails with EFBIG, once SIGXFSZ (which would end the process) is ignored.
+  const auto previousHandler = std::signal(SIGXFSZ, SIG_IGN);
+  for (const FileWork work : {FileWork::alongsideWhenIdle, FileWork::onRunThread}) {
+    SCOPED_TRACE(work == FileWork::alongsideWhenIdle ? "alongside" : "on the run's thread");
+    std::string message;
+    try {
+      Simulation simulation(referenceRigSampledEveryStep(0.5));
+      StreamedRunOutputs outputs(simulation, directory.string(), work);
+      simulation.run([&](long step, long) {
+        if (step < 3000) return;
+        rlimit limited = unlimited;
+        limited.rlim_cur = 256 * 1024;  // the file's series lie beyond (it holds 8 MB)
+        setrlimit(RLIMIT_FSIZE, &limited);
+      });
+      outputs.commit();
+    } catch (const OutputError& error) {
+      message = error.what();
+    }
+    setrlimit(RLIMIT_FSIZE, &unlimited);
+    EXPECT_NE(message.find("results.h5"), std::string::npos) << message;
+    EXPECT_NE(message.find(std::strerror(EFBIG)), std::string::npos) << message;
+    EXPECT_FALSE(fs::exists(directory)) << "the run created the directory, and removes it";
+  }
+  std::signal(SIGXFSZ, previousHandler);
   fs::remove_all(directory);
 }
 
