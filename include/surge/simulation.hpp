@@ -85,8 +85,8 @@ struct PipeFrictionInfo {
 };
 
 // The network's mass balance over a run: the largest |stored-volume change − integrated net inflow|
-// and the largest stored-volume change itself (both m³), over sampled steps at least 16 steps apart
-// and the last one (docs/theory.md).
+// and the largest stored-volume change itself (both m³), over every 16th step
+// and the last one, whatever the sampling (docs/theory.md).
 struct MassBalanceReport {
   double largestError = 0.0;         // m³
   double largestStoredChange = 0.0;  // m³
