@@ -311,7 +311,7 @@ TEST(StreamedResults, BlocksWrittenAlongsideTheRunAreTheBlocksWrittenOnItsThread
 }
 
 // A write that fails in the middle of the run (here past a file-size limit, RLIMIT_FSIZE, set once
-// the run has taken 3000 steps; a full disk fails the same way) is an OutputError naming results.h5,
+// the run has taken 3000 steps and the file is made; a full disk fails the same way) is an OutputError naming results.h5,
 // from the block after it or from commit(), on the run's thread or the file's; and nothing of the
 // run is left behind.
 TEST(StreamedResults, AWriteThatFailsDuringTheRunIsAnOutputErrorAndLeavesNothing) {
@@ -326,10 +326,16 @@ TEST(StreamedResults, AWriteThatFailsDuringTheRunIsAnOutputErrorAndLeavesNothing
     try {
       Simulation simulation(referenceRigSampledEveryStep(0.5));
       StreamedRunOutputs outputs(simulation, directory.string(), work);
+      const fs::path partial = directory / ".results.h5.partial";
       simulation.run([&](long step, long) {
-        if (step < 3000) return;
+        // Only once the file is made: HDF5 extends it to its full 8 MB as the last act of making it.
+        // A limit that stopped HDF5's own writes would leave a file HDF5 1.10 cannot close, and its
+        // termination would crash this process at exit (that case is tested through `surge run`,
+        // invalid_input_test.cpp); on a loaded machine the file's thread may still be making it.
+        std::error_code ignored;
+        if (step < 3000 || fs::file_size(partial, ignored) < 4'000'000) return;
         rlimit limited = unlimited;
-        limited.rlim_cur = 256 * 1024;  // the file's series lie beyond (it holds 8 MB)
+        limited.rlim_cur = 256 * 1024;  // the file's series lie beyond
         setrlimit(RLIMIT_FSIZE, &limited);
       });
       outputs.commit();
