@@ -67,15 +67,21 @@ template <SteadyFrictionKind kFriction, bool kUnsteady, bool kFused>
   return feet;
 }
 
+// The envelope folds in the old level's head H[i] and then the new one, in that order, with the
+// comparison of every other update (`h > x ? h : x`): the same values, bit for bit, as one update per
+// step, for half the loads and stores of the extremes.
 template <bool kEnvelope>
-[[gnu::always_inline]] inline void storePoint(int i, double head, double flow, double* __restrict Hn,
-                                              double* __restrict Qn, double* __restrict highest,
-                                              double* __restrict lowest) {
+[[gnu::always_inline]] inline void storePoint(int i, double head, double flow, const double* __restrict H,
+                                              double* __restrict Hn, double* __restrict Qn,
+                                              double* __restrict highest, double* __restrict lowest) {
   Hn[i] = head;
   Qn[i] = flow;
   if constexpr (kEnvelope) {
-    highest[i] = head > highest[i] ? head : highest[i];
-    lowest[i] = head < lowest[i] ? head : lowest[i];
+    const double old = H[i];
+    const double high = old > highest[i] ? old : highest[i];
+    const double low = old < lowest[i] ? old : lowest[i];
+    highest[i] = head > high ? head : high;
+    lowest[i] = head < low ? head : low;
   }
 }
 
@@ -101,7 +107,7 @@ template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFu
         Cp -= J[i - 1];
         Cm += J[i + 1];
       }
-      storePoint<kEnvelope>(i, 0.5 * (Cp + Cm), (Cp - Cm) * (0.5 / B), Hn, Qn, highest, lowest);
+      storePoint<kEnvelope>(i, 0.5 * (Cp + Cm), (Cp - Cm) * (0.5 / B), H, Hn, Qn, highest, lowest);
     }
   } else {
     const double frozenBase = B + linear;
@@ -116,8 +122,8 @@ template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFu
       const double shared = 1.0 / (Da * Db);
       const double qa = ((a.plus - a.minus) * Db) * shared;
       const double qb = ((b.plus - b.minus) * Da) * shared;
-      storePoint<kEnvelope>(j, multiplyAdd<kFused>(-a.plusImpedance, qa, a.plus), qa, Hn, Qn, highest, lowest);
-      storePoint<kEnvelope>(k, multiplyAdd<kFused>(-b.plusImpedance, qb, b.plus), qb, Hn, Qn, highest, lowest);
+      storePoint<kEnvelope>(j, multiplyAdd<kFused>(-a.plusImpedance, qa, a.plus), qa, H, Hn, Qn, highest, lowest);
+      storePoint<kEnvelope>(k, multiplyAdd<kFused>(-b.plusImpedance, qb, b.plus), qb, H, Hn, Qn, highest, lowest);
     };
     // Blocks of 16 points, each point paired with the one 8 further on: eight pairs, one AVX-512
     // vector or two AVX2 ones, and the kernel still walks the pipe once, front to back. (Pairs half a
@@ -132,7 +138,7 @@ template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFu
     for (int i = 1 + blocked; i < n; ++i) {
       const CharacteristicFeet a = feetAt(i);
       const double q = (a.plus - a.minus) / (a.plusImpedance + a.minusImpedance);
-      storePoint<kEnvelope>(i, multiplyAdd<kFused>(-a.plusImpedance, q, a.plus), q, Hn, Qn, highest, lowest);
+      storePoint<kEnvelope>(i, multiplyAdd<kFused>(-a.plusImpedance, q, a.plus), q, H, Hn, Qn, highest, lowest);
     }
   }
 }

@@ -36,8 +36,10 @@ std::string instructionSetRequestProblem();
 // each foot; quasi-steady, its impedance per point precomputed in F.
 
 // n reaches, points 0…n; writes Hn, Qn at points 1…n−1 and nothing else. J (unsteady head loss per
-// point) may be null unless `unsteady`; F only for quasi; highest/lowest (the running envelope,
-// updated at 1…n−1) only for `envelope`. No output array may overlap an input (they are __restrict).
+// point) may be null unless `unsteady`; F only for quasi; highest/lowest (the running envelope)
+// only for `envelope`, which folds in the old level's head and then the new one at 1…n−1, two steps'
+// extremes in one pass (MocSegment runs it every other step). No output array may overlap an input
+// (they are __restrict).
 using MocInteriorKernel = void (*)(int n, double B, double quadratic, double linear, const double* H, const double* Q,
                                    const double* J, const double* F, double* Hn, double* Qn, double* highest,
                                    double* lowest);

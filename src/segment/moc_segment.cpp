@@ -36,8 +36,20 @@ EndRelation MocSegment::endRelation() const {
 }
 
 void MocSegment::chooseInteriorKernel() {
-  interior_ = mocInteriorKernel(parameters_.steadyFriction.kind, unsteadyFriction_ != nullptr,
-                                highest_ != nullptr && lowest_ != nullptr, selectedInstructionSet());
+  const bool unsteady = unsteadyFriction_ != nullptr;
+  interior_ = mocInteriorKernel(parameters_.steadyFriction.kind, unsteady, false, selectedInstructionSet());
+  interiorWithEnvelope_ = highest_ != nullptr && lowest_ != nullptr
+                              ? mocInteriorKernel(parameters_.steadyFriction.kind, unsteady, true, selectedInstructionSet())
+                              : nullptr;
+}
+
+void MocSegment::settleEnvelope() {
+  if (!envelopeOwed_) return;
+  for (int i = 1; i < parameters_.reaches; ++i) {
+    highest_[i] = head_[i] > highest_[i] ? head_[i] : highest_[i];
+    lowest_[i] = head_[i] < lowest_[i] ? head_[i] : lowest_[i];
+  }
+  envelopeOwed_ = false;
 }
 
 void MocSegment::advance(const EndState& start, const EndState& end) {
@@ -55,9 +67,15 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
       F = frictionImpedance_.data();
     }
   });
-  interior_(parameters_.reaches, parameters_.impedance, quadratic, linear, head_.data(), Q,
-            unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, nextHead_.data(), nextFlow_.data(),
-            highest_, lowest_);
+  // With an envelope, one step leaves the interior's extremes alone and the next folds in both levels.
+  MocInteriorKernel interior = interior_;
+  if (interiorWithEnvelope_) {
+    if (envelopeOwed_) interior = interiorWithEnvelope_;
+    envelopeOwed_ = !envelopeOwed_;
+  }
+  interior(parameters_.reaches, parameters_.impedance, quadratic, linear, head_.data(), Q,
+           unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, nextHead_.data(), nextFlow_.data(),
+           highest_, lowest_);
   const int n = parameters_.reaches;
   nextHead_[0] = start.head;
   nextFlow_[0] = -start.inflow;

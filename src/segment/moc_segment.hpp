@@ -35,14 +35,19 @@ class MocSegment final : public PipeSegment {
   // Interior points from the old level into the new buffer, the ends from the node solution, the
   // friction state from the change of flow; then the new level becomes current.
   void advance(const EndState& start, const EndState& end) override;
-  // The envelope update inside the interior kernel: two loads, a max, a min and two stores per point
-  // while the pipe is in registers and L1, instead of a pass of its own over the heads (a pass cost
-  // 18 % of the reference run; inside the kernel about a quarter of the kernel, docs/performance.md).
+  // The envelope update inside the interior kernel, while the pipe is in registers and L1, instead of
+  // a pass of its own over the heads (a pass cost 18 % of the reference run; inside the kernel at
+  // every step about a quarter of the kernel, docs/performance.md). The interior points' extremes
+  // are updated every other step, with the old level's heads and the new ones (two loads, two
+  // max, two min and two stores per point for two steps); the ends at every step.
   bool trackEnvelope(double* highest, double* lowest) override {
     highest_ = highest, lowest_ = lowest;
+    envelopeOwed_ = false;
     chooseInteriorKernel();
     return true;
   }
+  // Folds in the current level's interior heads when the last step left them out.
+  void settleEnvelope() override;
 
   const std::vector<double>& heads() const override { return head_; }
   const std::vector<double>& flows() const override { return flow_; }
@@ -61,7 +66,9 @@ class MocSegment final : public PipeSegment {
   std::vector<double> frictionImpedance_;  // quasi-steady only: F at each point of the old level
   double* highest_ = nullptr;  // trackEnvelope: the running extremes of the heads, or null
   double* lowest_ = nullptr;
-  MocInteriorKernel interior_ = nullptr;
+  MocInteriorKernel interior_ = nullptr;               // without the envelope
+  MocInteriorKernel interiorWithEnvelope_ = nullptr;   // folding in two levels, when tracked
+  bool envelopeOwed_ = false;  // the current level's interior heads are not in the extremes yet
 };
 
 }  // namespace surge

@@ -38,6 +38,10 @@ class PipeSegment {
     (void)highest, (void)lowest;
     return false;
   }
+  // A segment that tracks its envelope may fold some steps in later (MocSegment: two at a time):
+  // folds in whatever it owes, so that the extremes include the current level. Changes no value
+  // that a later step would not have given them (folding a level twice is folding it once).
+  virtual void settleEnvelope() {}
 
   virtual const std::vector<double>& heads() const = 0;  // m, at the grid points, start to end
   virtual const std::vector<double>& flows() const = 0;  // m³/s, positive from start to end node

@@ -671,7 +671,11 @@ int Simulation::threads() const { return impl_->workers(); }
 const NetworkDefinition& Simulation::network() const { return impl_->network; }
 const TimeStepPlan& Simulation::plan() const { return impl_->plan; }
 const SteadyState& Simulation::steadyState() const { return impl_->steady; }
-const Recording& Simulation::recording() const { return impl_->recorder->recording(); }
+const Recording& Simulation::recording() const {
+  // Segments that fold their envelope in every other step owe the current level (moc_segment.hpp).
+  for (const std::unique_ptr<PipeSegment>& segment : impl_->segments) segment->settleEnvelope();
+  return impl_->recorder->recording();
+}
 void Simulation::streamRecordingTo(RecordingSink& sink) {
   if (impl_->step != 0) throw std::logic_error("Simulation::streamRecordingTo: call it before the first step");
   impl_->recorder->streamTo(sink);

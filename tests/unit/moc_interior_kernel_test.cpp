@@ -107,7 +107,8 @@ TEST(MocInteriorKernel, EveryFusedVersionGivesTheSameBits) {
 // scale = (|C_P| + |C_M|)/D + |Q|; the head C_P − B_P Q adds C_P's 3ε|C_P|, B_P times the flow error,
 // B_P's own 3ε and two roundings: ≤ 13 ε (|C_P| + B_P·scale). The bounds are those counts plus one
 // unit for second-order terms; a fused version's counts are lower (7 and 10). The test also checks
-// what the kernel writes: points 0 and n never, the envelope as the extremes of old and new.
+// what the kernel writes: points 0 and n never, the envelope as the extremes of the old envelope,
+// the old level's heads and the new ones.
 TEST(MocInteriorKernel, EveryVersionIsTheCharacteristicQuotientToRounding) {
   const double epsilon = std::ldexp(1.0, -53);
   for (const InstructionSet set : kSets) {
@@ -144,8 +145,9 @@ TEST(MocInteriorKernel, EveryVersionIsTheCharacteristicQuotientToRounding) {
             const Long headScale = std::abs(plus) + footImpedance(i - 1) * flowScale;
             worstFlow = std::max(worstFlow, double(std::abs(Long(c.nextFlow[i]) - flow) / (epsilon * flowScale)));
             worstHead = std::max(worstHead, double(std::abs(Long(c.nextHead[i]) - head) / (epsilon * headScale)));
-            EXPECT_EQ(c.highest[i], std::max(before.highest[i], c.nextHead[i])) << where << ", point " << i;
-            EXPECT_EQ(c.lowest[i], std::min(before.lowest[i], c.nextHead[i])) << where << ", point " << i;
+            // The old level's head, then the new one (two steps' extremes in one pass).
+            EXPECT_EQ(c.highest[i], std::max({before.highest[i], c.head[i], c.nextHead[i]})) << where << ", point " << i;
+            EXPECT_EQ(c.lowest[i], std::min({before.lowest[i], c.head[i], c.nextHead[i]})) << where << ", point " << i;
           }
           EXPECT_LE(worstFlow, 9.0) << where;
           EXPECT_LE(worstHead, 14.0) << where;

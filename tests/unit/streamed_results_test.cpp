@@ -474,6 +474,8 @@ TEST(StreamedResults, RowsReadBeforeStreamingAreStreamedInOrder) {
 // An envelope is the extreme over every step, not over the samples: against the full history of the
 // same run, exactly, at every point, for an MOC pipe (whose kernel keeps its envelope) and for an SPH
 // pipe (the recorder keeps it), through a closure and the reflections after it.
+// Read after an odd and an even number of steps and at the end (an MOC pipe folds its interior
+// heads into the envelope two steps at a time, moc_segment.hpp; reading settles it).
 TEST(StreamedResults, EnvelopesAreTheExtremesOfEveryStep) {
   for (const SolverKind solver : {SolverKind::moc, SolverKind::sph}) {
     NetworkDefinition network = referenceRigWithProfile(0.35);
@@ -483,24 +485,34 @@ TEST(StreamedResults, EnvelopesAreTheExtremesOfEveryStep) {
     overrides.dx = 0.1;  // 152 reaches: a full history of 4 400 rows, 11 MB
     applyOverrides(network, overrides);
     Simulation simulation(network);
-    simulation.run();
-    const Recording& recording = simulation.recording();
-    ASSERT_EQ(recording.envelopes.size(), 1u);
-    const Recording::Envelope& envelope = recording.envelopes[0];
-    const Recording::Profile& profile = recording.profiles[0];
-    const std::size_t points = profile.position.size(), rows = profile.time.size();
-    ASSERT_EQ(rows, static_cast<std::size_t>(simulation.plan().steps + 1));
-    ASSERT_EQ(envelope.headMax.size(), points);
-    for (std::size_t i = 0; i < points; ++i) {
-      double highest = -INFINITY, lowest = INFINITY;
-      for (std::size_t row = 0; row < rows; ++row) {
-        highest = std::max(highest, profile.head[row * points + i]);
-        lowest = std::min(lowest, profile.head[row * points + i]);
+    const long steps = simulation.plan().steps;
+    for (const long readAt : {1L, 2L, 101L, steps - 1, steps}) {
+      SCOPED_TRACE(std::string(solverName(solver)) + ", after step " + std::to_string(readAt));
+      if (readAt == steps) {
+        simulation.run();
+      } else {
+        while (simulation.stepsTaken() < readAt) simulation.step();
       }
-      EXPECT_EQ(envelope.headMax[i], highest) << solverName(solver) << " point " << i;
-      EXPECT_EQ(envelope.headMin[i], lowest) << solverName(solver) << " point " << i;
+      const Recording& recording = simulation.recording();
+      ASSERT_EQ(recording.envelopes.size(), 1u);
+      const Recording::Envelope& envelope = recording.envelopes[0];
+      const Recording::Profile& profile = recording.profiles[0];
+      const std::size_t points = profile.position.size(), rows = profile.time.size();
+      ASSERT_EQ(rows, static_cast<std::size_t>(readAt + 1));
+      ASSERT_EQ(envelope.headMax.size(), points);
+      for (std::size_t i = 0; i < points; ++i) {
+        double highest = -INFINITY, lowest = INFINITY;
+        for (std::size_t row = 0; row < rows; ++row) {
+          highest = std::max(highest, profile.head[row * points + i]);
+          lowest = std::min(lowest, profile.head[row * points + i]);
+        }
+        EXPECT_EQ(envelope.headMax[i], highest) << " point " << i;
+        EXPECT_EQ(envelope.headMin[i], lowest) << " point " << i;
+      }
+      if (readAt == steps) {
+        EXPECT_GT(envelope.headMax[points - 1], envelope.headMax[0] + 10.0);  // the closure's surge reached the valve end
+      }
     }
-    EXPECT_GT(envelope.headMax[points - 1], envelope.headMax[0] + 10.0);  // the closure's surge reached the valve end
   }
 }
 
