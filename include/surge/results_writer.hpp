@@ -52,6 +52,12 @@ class StreamedRunOutputs final : public RecordingSink {
   std::unique_ptr<State> state_;
 };
 
+// Whether a results.h5 this process wrote could not be closed: when one of HDF5's own writes failed
+// (a full disk while the file was made or closed), HDF5 1.10 cannot close the file and leaves it
+// open, and its termination at exit then crashes on it. A program should then end with std::_Exit
+// (after flushing its streams); the file itself is removed already.
+bool resultsFileLeftOpen();
+
 // The summary as JSON text (the content of summary.json).
 std::string summaryJson(const Simulation& simulation);
 

@@ -116,7 +116,9 @@ class Simulation {
   const NetworkDefinition& network() const;
   const TimeStepPlan& plan() const;
   const SteadyState& steadyState() const;
-  // The in-memory recording; complete up to the current step (buffered rows are handed on first).
+  // The in-memory recording; complete up to the current step (buffered rows are handed on first,
+  // and the envelopes settled: MOC pipes fold their interior heads in two steps at a time). Not to
+  // be called while the run steps, nor from two threads at once: it writes the buffers it reads.
   const Recording& recording() const;
   // Sends the series to `sink` instead of memory, in blocks of Recording::*RowsPerBlock rows, the
   // last block when the last planned step is taken. Call before the first step; `sink` must outlive

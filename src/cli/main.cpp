@@ -59,9 +59,7 @@ CLI::Option* addChoice(CLI::App& command, const std::string& flag, std::optional
       ->type_name("NAME");
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int runCommandLine(int argc, char** argv) {
   CLI::App app{kDescription, "surge"};
   app.set_version_flag("--version", std::string("surge ") + SURGE_VERSION);
   app.require_subcommand(1);
@@ -182,14 +180,25 @@ int main(int argc, char** argv) {
     std::cerr << "surge: error: " << error.what() << "\n";
     return kExitNumerical;
   } catch (const surge::OutputError& error) {
-    // The outputs are removed already (StreamedRunOutputs' destructor ran during the unwinding).
-    // The process ends here, without the exit handlers: when one of HDF5's own writes failed (a
-    // full disk while results.h5 is created or closed), HDF5 1.10 cannot close the file, and its
-    // termination at exit then crashes on it (a segmentation fault instead of this exit code).
     std::cerr << "surge: error: " << error.what() << "\n";
-    std::cout.flush();
-    std::cerr.flush();
-    std::_Exit(kExitOutput);
+    return kExitOutput;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int status = runCommandLine(argc, argv);
+  // When one of HDF5's own writes failed (a full disk while a results.h5 was made or closed), HDF5
+  // 1.10 cannot close that file, and its termination at exit then crashes on it: a segmentation
+  // fault instead of this exit status, after the error was reported (also when the run failed
+  // first, e.g. numerically, and the file's failure was never reported). The outputs are removed
+  // by then, so the process ends without the exit handlers.
+  if (surge::resultsFileLeftOpen()) {
+    std::cout.flush();
+    std::cerr.flush();
+    std::_Exit(status);
+  }
+  return status;
 }

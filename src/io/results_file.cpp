@@ -9,10 +9,13 @@
 // (which also makes two runs of the same network write the same bytes).
 #include "io/results_file.hpp"
 
+#include "surge/results_writer.hpp"
+
 #include <H5Cpp.h>
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <map>
@@ -73,10 +76,18 @@ void check(herr_t status, const char* what) {
 // The file's identifier, closed when it goes out of scope. Not H5::H5File: when a write of the file
 // failed, HDF5 1.10 cannot close it (H5Fclose fails and leaves it open), and H5File's destructor
 // then prints to the standard error; here that failure is silent, the error having been reported.
+std::atomic<bool> fileLeftOpen{false};  // resultsFileLeftOpen()
+
+herr_t closeFile(hid_t id) {
+  const herr_t status = H5Fclose(id);
+  if (status < 0) fileLeftOpen = true;
+  return status;
+}
+
 struct FileIdentifier {
   hid_t id = H5I_INVALID_HID;
   ~FileIdentifier() {
-    if (id >= 0) H5Fclose(id);
+    if (id >= 0) closeFile(id);
   }
 };
 
@@ -335,7 +346,9 @@ void ResultsFile::finishFile(const Recording& recording) {
   }
   datasets_->series.clear();
   datasets_->profiles.clear();
-  check(H5Fclose(std::exchange(file.id, H5I_INVALID_HID)), "H5Fclose");
+  check(closeFile(std::exchange(file.id, H5I_INVALID_HID)), "H5Fclose");
 }
+
+bool resultsFileLeftOpen() { return fileLeftOpen; }
 
 }  // namespace surge

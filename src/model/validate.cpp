@@ -255,7 +255,7 @@ void applyOverrides(NetworkDefinition& network, const RunOverrides& overrides) {
   if (overrides.samplingInterval) network.outputs.samplingInterval = *overrides.samplingInterval;
   if (overrides.recordAll) {
     // Every grid point of every pipe at every step; the series keep the file's sampling interval
-    // (the node heads are the pipes' end points, and the mass balance stays evaluated at samples).
+    // (the node heads are the pipes' end points).
     network.outputs.profileEveryPipe = true;
     network.outputs.profilePipes.clear();
     network.outputs.profileInterval = 0.0;

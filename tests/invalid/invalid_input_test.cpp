@@ -17,6 +17,7 @@
 #include <ostream>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "test_networks.hpp"
@@ -424,24 +425,56 @@ TEST(InvalidInputCommandLine, RunOfAGoodFileWritesItsOutputs) {
 
 // An output that cannot be written during the run is exit 4 with the system's reason, and nothing is
 // left behind: here a file-size limit of 256 KB (`ulimit -f`, SIGXFSZ ignored so that writes fail
-// with EFBIG as on a full disk) on the rig sampled at every step (8 MB of series). The limit stops
-// HDF5's own writes while results.h5 is created: HDF5 1.10 can then not close the file, and its
-// termination at exit used to crash (exit by signal 11) after the error was reported. One thread
-// (the file made on the idle hardware thread) and two (on the run's thread; the rig has one pipe,
-// so it runs on one thread either way).
+// with EFBIG as on a full disk). The limit stops HDF5's own writes while results.h5 is made: HDF5
+// 1.10 can then not close the file, and its termination at exit used to crash (exit by signal 11)
+// after the error was reported. The rig sampled at every step (8 MB of series) on one thread: the
+// file is made on the idle hardware thread; the 182-pipe grid on every hardware thread
+// (`--threads 0`): made on the run's thread (on a machine of more than 182 hardware threads, on
+// the idle one as well).
 TEST(InvalidInputCommandLine, AnUnwritableResultsFileExitsFourAndLeavesNothing) {
-  for (const char* threads : {"1", "2"}) {
-    SCOPED_TRACE(std::string("--threads ") + threads);
+  const std::vector<std::pair<std::string, std::string>> runs{
+      {"networks/martins2016_test1.yaml", " --sampling-interval 1e-9 --threads 1"},
+      {"networks/large/grid_10x10.yaml", " --threads 0"}};
+  for (const auto& [network, options] : runs) {
+    SCOPED_TRACE(network + options);
     const TemporaryDirectory parent("run_file_size");
     const fs::path out = parent.path() / "out";
-    const CommandResult result = runSurge("run " + quoted(sourcePath("networks/martins2016_test1.yaml")) +
-                                              " --quiet --sampling-interval 1e-9 --threads " + threads + " --out " +
-                                              quoted(out.string()),
-                                          "ulimit -f 256; trap '' XFSZ; ");
+    const CommandResult result = runSurge(
+        "run " + quoted(sourcePath(network)) + " --quiet" + options + " --out " + quoted(out.string()),
+        "ulimit -f 256; trap '' XFSZ; ");
     EXPECT_EQ(result.exitStatus, 4) << result.standardError;
     EXPECT_NE(result.standardError.find("cannot write " + (out / "results.h5").string()), std::string::npos) << result.standardError;
     EXPECT_NE(result.standardError.find(std::strerror(EFBIG)), std::string::npos) << result.standardError;
     EXPECT_EQ(result.standardError.find("H5F"), std::string::npos) << "HDF5 printed: " << result.standardError;
+    EXPECT_FALSE(fs::exists(out)) << "the failed run left " << out;
+  }
+}
+
+// The same file that cannot be made (a 1 KB limit), on a run that diverges before the file's thread
+// reports it: the numerical failure is the error (exit 3), or the file's when it comes first
+// (exit 4); never a crash at exit, which HDF5 1.10's termination caused on the file it could not
+// close in some of these runs. Five runs, as which comes first varies.
+TEST(InvalidInputCommandLine, ADivergingRunWhoseFileCannotBeMadeExitsWithoutACrash) {
+  const TemporaryDirectory parent("run_diverging_file_size");
+  const fs::path network = parent.path() / "diverging.yaml";
+  std::ofstream(network) << R"(# Diverges on purpose: the seed's forward-Euler SPH, forced past its stability check.
+fluid: {density: 1000, kinematic_viscosity: 1.0e-6, gravity: 9.81}
+simulation: {duration: 1.0, time_step: {courant: 0.994}}
+defaults: {friction: none, dx: 1.0}
+nodes:
+  - {name: reservoir, type: reservoir, head: 100.0}
+  - {name: valve, type: end_valve, initial_flow: 0.003926990816987241, maneuver: {type: instantaneous, time: 0.0}}
+pipes:
+  - {name: seed_pipe, from: reservoir, to: valve, length: 100.0, diameter: 0.1, wave_speed: 1000.0,
+     solver: sph, sph: {integrator: forward_euler, force: true}}
+)";
+  for (int run = 0; run < 5; ++run) {
+    SCOPED_TRACE("run " + std::to_string(run));
+    const fs::path out = parent.path() / "out";
+    const CommandResult result = runSurge("run " + quoted(network.string()) + " --quiet --out " + quoted(out.string()),
+                                          "ulimit -f 1; trap '' XFSZ; ");
+    EXPECT_TRUE(result.exitStatus == 3 || result.exitStatus == 4) << "exit " << result.exitStatus << ": " << result.standardError;
+    EXPECT_NE(result.standardError.find("surge: error: "), std::string::npos) << result.standardError;
     EXPECT_FALSE(fs::exists(out)) << "the failed run left " << out;
   }
 }

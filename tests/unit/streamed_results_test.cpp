@@ -327,16 +327,22 @@ TEST(StreamedResults, AWriteThatFailsDuringTheRunIsAnOutputErrorAndLeavesNothing
       Simulation simulation(referenceRigSampledEveryStep(0.5));
       StreamedRunOutputs outputs(simulation, directory.string(), work);
       const fs::path partial = directory / ".results.h5.partial";
+      bool limited = false;
       simulation.run([&](long step, long) {
+        if (step < 3000 || limited) return;
         // Only once the file is made: HDF5 extends it to its full 8 MB as the last act of making it.
         // A limit that stopped HDF5's own writes would leave a file HDF5 1.10 cannot close, and its
         // termination would crash this process at exit (that case is tested through `surge run`,
-        // invalid_input_test.cpp); on a loaded machine the file's thread may still be making it.
+        // invalid_input_test.cpp). On a loaded machine the file's thread may still be making it:
+        // the run waits here for it (at most 60 s), which the file's thread does not depend on.
         std::error_code ignored;
-        if (step < 3000 || fs::file_size(partial, ignored) < 4'000'000) return;
-        rlimit limited = unlimited;
-        limited.rlim_cur = 256 * 1024;  // the file's series lie beyond
-        setrlimit(RLIMIT_FSIZE, &limited);
+        for (int wait = 0; wait < 60000 && fs::file_size(partial, ignored) < 4'000'000; ++wait) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        rlimit limit = unlimited;
+        limit.rlim_cur = 256 * 1024;  // the file's series lie beyond
+        setrlimit(RLIMIT_FSIZE, &limit);
+        limited = true;
       });
       outputs.commit();
     } catch (const OutputError& error) {
