@@ -457,17 +457,7 @@ TEST(InvalidInputCommandLine, AnUnwritableResultsFileExitsFourAndLeavesNothing) 
 TEST(InvalidInputCommandLine, ADivergingRunWhoseFileCannotBeMadeExitsWithoutACrash) {
   const TemporaryDirectory parent("run_diverging_file_size");
   const fs::path network = parent.path() / "diverging.yaml";
-  std::ofstream(network) << R"(# Diverges on purpose: the seed's forward-Euler SPH, forced past its stability check.
-fluid: {density: 1000, kinematic_viscosity: 1.0e-6, gravity: 9.81}
-simulation: {duration: 1.0, time_step: {courant: 0.994}}
-defaults: {friction: none, dx: 1.0}
-nodes:
-  - {name: reservoir, type: reservoir, head: 100.0}
-  - {name: valve, type: end_valve, initial_flow: 0.003926990816987241, maneuver: {type: instantaneous, time: 0.0}}
-pipes:
-  - {name: seed_pipe, from: reservoir, to: valve, length: 100.0, diameter: 0.1, wave_speed: 1000.0,
-     solver: sph, sph: {integrator: forward_euler, force: true}}
-)";
+  std::ofstream(network) << surge::testing::kDivergingNetwork;
   for (int run = 0; run < 5; ++run) {
     SCOPED_TRACE("run " + std::to_string(run));
     const fs::path out = parent.path() / "out";

@@ -18,6 +18,20 @@ namespace surge::testing {
 
 inline std::string sourcePath(const std::string& relative) { return std::string(SURGE_SOURCE_DIR) + "/" + relative; }
 
+// A network that diverges on purpose: the seed's forward-Euler SPH, forced past its stability check
+// (stopped by the failure check; failure_detection_test.cpp, invalid_input_test.cpp).
+inline constexpr const char* kDivergingNetwork = R"(# Diverges on purpose: the seed's forward-Euler SPH, forced past its stability check.
+fluid: {density: 1000, kinematic_viscosity: 1.0e-6, gravity: 9.81}
+simulation: {duration: 1.0, time_step: {courant: 0.994}}
+defaults: {friction: none, dx: 1.0}
+nodes:
+  - {name: reservoir, type: reservoir, head: 100.0}
+  - {name: valve, type: end_valve, initial_flow: 0.003926990816987241, maneuver: {type: instantaneous, time: 0.0}}
+pipes:
+  - {name: seed_pipe, from: reservoir, to: valve, length: 100.0, diameter: 0.1, wave_speed: 1000.0,
+     solver: sph, sph: {integrator: forward_euler, force: true}}
+)";
+
 inline NetworkDefinition networkFromText(const std::string& yaml) { return loadNetworkText(yaml, "test.yaml"); }
 
 // Every network file shipped in networks/ (recursively), sorted, for tests that cover them all.
