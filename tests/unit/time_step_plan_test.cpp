@@ -189,9 +189,10 @@ TEST(TimeStepPlan, LargestWorkingStepIsTheLargestBelowTheGivenOne) {
 }
 
 TEST(TimeStepPlan, ScalesToTenThousandPipes) {
-  // The minimiser costs O(pipes × candidates) with at most 257 candidates: 10 000 pipes of random
-  // lengths (5–500 m, 1 m reaches) plan in well under a second (measured ≈ 20 ms here; the bound is
-  // 50× that, a timing guard, not a benchmark).
+  // The minimiser costs O(pipes × candidates): the scaling is the bound of at most 257 candidates,
+  // asserted on 10 000 pipes of random lengths (5–500 m, 1 m reaches). Their time is recorded
+  // (about 20 ms here), not asserted: a timed test fails on a loaded CI machine and proves nothing
+  // on a fast one.
   NetworkDefinition network;
   network.timeStep.courant = 1.0;
   network.defaultDx = 1.0;
@@ -215,7 +216,6 @@ TEST(TimeStepPlan, ScalesToTenThousandPipes) {
   RecordProperty("largest_adjustment_10000_pipes", std::to_string(plan.largestAdjustment));
   RecordProperty("old_rule_largest_adjustment_10000_pipes",
                  std::to_string(oldRuleLargestAdjustment(network, plan.largestAllowedDt)));
-  EXPECT_LT(seconds, 1.0);
 }
 
 class ShippedNetworkPlan : public ::testing::TestWithParam<std::string> {};
