@@ -65,6 +65,7 @@ add_library(surge
   src/friction/direct_convolution.cpp
   src/steady/steady_state.cpp
   src/node/valve_maneuver.cpp
+  src/segment/envelope.cpp
   src/segment/moc_interior_kernel.cpp
   src/segment/moc_segment.cpp
   src/segment/moc_interpolating_segment.cpp

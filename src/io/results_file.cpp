@@ -219,11 +219,6 @@ struct ResultsFile::Datasets {
 ResultsFile::ResultsFile(const Simulation& simulation, const Recording& recording, const std::string& path,
                          std::size_t samples, std::size_t profileRows)
     : datasets_(std::make_unique<Datasets>()) {
-  create(simulation, recording, path, samples, profileRows);
-}
-
-void ResultsFile::create(const Simulation& simulation, const Recording& recording, const std::string& path,
-                         std::size_t samples, std::size_t profileRows) {
   const NetworkDefinition& network = simulation.network();
   const hsize_t sampleRows = samples;
   H5::Exception::dontPrint();
@@ -321,10 +316,6 @@ void ResultsFile::appendProfile(const ProfileBlock& block) {
 }
 
 void ResultsFile::finish(const Recording& recording) {
-  finishFile(recording);
-}
-
-void ResultsFile::finishFile(const Recording& recording) {
   FileIdentifier& file = datasets_->file;
   ObjectFactory& factory = datasets_->factory;
   bool complete = true;

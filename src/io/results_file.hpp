@@ -28,9 +28,6 @@ class ResultsFile final : public RecordingSink {
   void finish(const Recording& recording);
 
  private:
-  void create(const Simulation& simulation, const Recording& recording, const std::string& path, std::size_t samples,
-              std::size_t profileRows);
-  void finishFile(const Recording& recording);
   struct Datasets;
   std::unique_ptr<Datasets> datasets_;
 };

@@ -257,8 +257,8 @@ void StreamedRunOutputs::commit() {
     Stopwatch stopwatch;
     file.finish(state.simulation.recording());  // recording() hands the last block on first
     state.file.reset();
-    state_->simulation.noteStageSeconds("results_file_finish", stopwatch.seconds());
-    writeSummaryAndRename(state_->simulation, state_->paths);
+    state.simulation.noteStageSeconds("results_file_finish", stopwatch.seconds());
+    writeSummaryAndRename(state.simulation, state.paths);
   });
   state_->committed = true;
 }

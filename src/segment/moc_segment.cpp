@@ -4,6 +4,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "segment/envelope.hpp"
+
 namespace surge {
 
 MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<UnsteadyFriction> unsteadyFriction,
@@ -45,10 +47,7 @@ void MocSegment::chooseInteriorKernel() {
 
 void MocSegment::settleEnvelope() {
   if (!envelopeOwed_) return;
-  for (int i = 1; i < parameters_.reaches; ++i) {
-    highest_[i] = head_[i] > highest_[i] ? head_[i] : highest_[i];
-    lowest_[i] = head_[i] < lowest_[i] ? head_[i] : lowest_[i];
-  }
+  updateEnvelope(parameters_.reaches - 1, head_.data() + 1, highest_ + 1, lowest_ + 1);  // points 1 … n − 1
   envelopeOwed_ = false;
 }
 

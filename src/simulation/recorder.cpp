@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "util/vector_clones.hpp"
+#include "segment/envelope.hpp"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -211,16 +211,6 @@ double downstreamHeadOf(const Recording::InlineValve& valve, const std::vector<s
 double flowOf(const Recording::InlineValve& valve, const std::vector<std::unique_ptr<PipeSegment>>& segments) {
   const PipeSegment& upstream = *segments[valve.upstreamPipe];
   return valve.upstreamEndsAtValve ? upstream.endFlow() : -upstream.startFlow();
-}
-
-// Envelopes are updated at every step (a peak between samples must not be missed), so this loop runs
-// as often as the solver's: separate, non-aliasing arrays let it vectorise (util/vector_clones.hpp).
-SURGE_HOT_LOOP void updateEnvelope(int points, const double* __restrict heads, double* __restrict highest,
-                                   double* __restrict lowest) {
-  for (int i = 0; i < points; ++i) {
-    highest[i] = heads[i] > highest[i] ? heads[i] : highest[i];
-    lowest[i] = heads[i] < lowest[i] ? heads[i] : lowest[i];
-  }
 }
 
 // Series [begin, end) of a whole staged group (kStagedRows rows, [row][series] in `stage`) into
