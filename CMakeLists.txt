@@ -67,6 +67,7 @@ add_library(surge
   src/node/valve_maneuver.cpp
   src/segment/envelope.cpp
   src/segment/moc_interior_kernel.cpp
+  src/util/instruction_set.cpp
   src/segment/moc_segment.cpp
   src/segment/moc_interpolating_segment.cpp
   src/segment/sph_kernel.cpp

@@ -70,7 +70,8 @@ void mocConvolution10(benchmark::State& state) {
   friction.weights = "kagawa";
   runMocInterior(state, seedPipe(reaches), friction, reaches);
 }
-BENCHMARK(mocConvolution10)->Name("BM_MocConvolution10Terms")->Arg(761)->Arg(10000)->ArgName("reaches");
+// 200 reaches: 16 KB of history, all in L1 with the pipe; 761 (61 KB) and 10 000 are not.
+BENCHMARK(mocConvolution10)->Name("BM_MocConvolution10Terms")->Arg(200)->Arg(761)->Arg(10000)->ArgName("reaches");
 
 BENCHMARK(mocInterior)->Name("BM_MocInterior")->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {761, 10000}})->ArgNames({"model", "reaches"});
 

@@ -63,7 +63,7 @@ int runCommandLine(int argc, char** argv) {
   CLI::App app{kDescription, "surge"};
   app.set_version_flag("--version", std::string("surge ") + SURGE_VERSION);
   app.require_subcommand(1);
-  app.footer("Run 'surge COMMAND --help' for the options of a command.\nEnvironment: SURGE_MOC_KERNEL=baseline|avx2|avx512 runs that version of the MOC kernel (docs/cli.md).");
+  app.footer("Run 'surge COMMAND --help' for the options of a command.\nEnvironment: SURGE_MOC_KERNEL=baseline|avx2|avx512 runs that version of the MOC kernel and of the convolution friction update (docs/cli.md).");
 
   std::string runFile, outDirectory = "out";
   surge::RunOverrides overrides;

@@ -6,15 +6,29 @@
 #include <sstream>
 
 #include "surge/friction.hpp"
-#include "util/vector_clones.hpp"
+
+#if SURGE_INSTRUCTION_SET_VERSIONS
+#include <immintrin.h>
+#endif
 
 namespace surge {
 
+namespace {
+
+// A version the processor lacks would fault at its first instruction.
+InstructionSet instructionAvailableOrBaseline(InstructionSet set) {
+  return instructionSetAvailable(set) ? set : InstructionSet::baseline;
+}
+
+}  // namespace
+
 ConvolutionFriction::ConvolutionFriction(const ExponentialSum& weighting, ConvolutionUpdate form,
-                                         double dimensionlessStep, int points, double lossPerFlow)
+                                         double dimensionlessStep, int points, double lossPerFlow,
+                                         InstructionSet instructionSet)
     : UnsteadyFriction(points),
       name_(weighting.name),
       form_(form),
+      instructionSet_(instructionAvailableOrBaseline(instructionSet)),
       terms_(static_cast<int>(weighting.weights.size())),
       points_(points),
       lossPerFlow_(lossPerFlow),
@@ -36,56 +50,135 @@ ConvolutionFriction::ConvolutionFriction(const ExponentialSum& weighting, Convol
 
 namespace {
 
-// Eight points in one value of GCC/Clang's vector extension (one AVX-512 register, two AVX2 or four
-// SSE ones in the other clones).
+// The update, per instruction set (util/instruction_set.hpp chooses, as for the MOC kernel).
+// The state is each term's decayed sum of flow changes, z_k = y_k / b_k, so that a term costs two
+// multiply-adds, z_k ← a_k z_k + ΔQ and S ← b_k z_k + S, instead of two multiplies and two adds for
+// y_k ← a_k y_k + b_k ΔQ, S ← S + y_k: on the Intel machine the update is bound by its arithmetic and
+// its stores, not by the cache (a 200-reach pipe, all in L1, costs within 10 % of a 761-reach one;
+// docs/performance.md §Kernels), and the fused form was 12–16 % faster per node-step. S is the same
+// sum, Σ b_k z_k = Σ y_k; only the rounding differs. Every point adds its terms in the order
+// k = 0, 1, … in every version; the fused versions (AVX2 + FMA, AVX-512, and the baseline where the
+// target has a fast FMA) round each multiply-add once and so give the same bits, the unfused x86-64
+// baseline rounds twice (tests/unit/convolution_test.cpp).
+
+// One point j: its terms, then loss = scale · Σ b_k z_k.
+template <bool kFused>
+[[gnu::always_inline]] inline void updatePoint(int j, int terms, std::size_t stride, const double* __restrict decay,
+                                               const double* __restrict gain, const double* __restrict flowNew,
+                                               const double* __restrict flowOld, double* __restrict state,
+                                               double* __restrict loss, double scale) {
+  const double change = flowNew[j] - flowOld[j];
+  double sum = 0.0;
+  for (int k = 0; k < terms; ++k) {
+    double& z = state[k * stride + j];
+    z = multiplyAdd<kFused>(decay[k], z, change);
+    sum = multiplyAdd<kFused>(gain[k], z, sum);
+  }
+  loss[j] = sum * scale;
+}
+
+// Eight points in one value of GCC/Clang's vector extension (four SSE2 registers in the baseline).
 typedef double PointBlock __attribute__((vector_size(64)));
 constexpr int kBlock = 8;
 
-// y_k ← a_k y_k + b_k ΔQ and loss = scale · Σ_k y_k. Blocks of eight points run through all terms with
-// ΔQ and the running sum in registers, so each term-point costs one load and one store of y_k (a
-// term-by-term sweep over all points also reloads and stores the sum). Every point still adds its
-// terms in the order k = 0, 1, …, as the scalar tail does: results are the same in any instruction
-// set (util/vector_clones.hpp).
-SURGE_HOT_LOOP void convolutionUpdate(int terms, int points, const double* __restrict decay,
-                                      const double* __restrict gain, const double* __restrict flowNew,
-                                      const double* __restrict flowOld, double* __restrict state,
-                                      double* __restrict loss, double scale) {
+// Baseline. Unfused, its blocks of eight multiply and add per lane exactly as the scalar tail does;
+// fused (a target with a fast FMA), every point goes through std::fma.
+void convolutionUpdateBaseline(int terms, int points, const double* __restrict decay, const double* __restrict gain,
+                               const double* __restrict flowNew, const double* __restrict flowOld,
+                               double* __restrict state, double* __restrict loss, double scale) {
   const std::size_t stride = static_cast<std::size_t>(points);
   int j = 0;
-  for (; j + kBlock <= points; j += kBlock) {
-    // memcpy: the unaligned vector loads and stores (no alignment is assumed for the arrays).
-    PointBlock newer, older, sum = {};
-    std::memcpy(&newer, flowNew + j, sizeof newer);
-    std::memcpy(&older, flowOld + j, sizeof older);
-    const PointBlock change = newer - older;
-    for (int k = 0; k < terms; ++k) {
-      double* y = state + k * stride + j;
-      PointBlock history;
-      std::memcpy(&history, y, sizeof history);
-      history = decay[k] * history + gain[k] * change;
-      std::memcpy(y, &history, sizeof history);
-      sum += history;
+  if constexpr (!kBaselineFused) {
+    for (; j + kBlock <= points; j += kBlock) {
+      // memcpy: the unaligned vector loads and stores (no alignment is assumed for the arrays).
+      PointBlock newer, older, sum = {};
+      std::memcpy(&newer, flowNew + j, sizeof newer);
+      std::memcpy(&older, flowOld + j, sizeof older);
+      const PointBlock change = newer - older;
+      for (int k = 0; k < terms; ++k) {
+        double* z = state + k * stride + j;
+        PointBlock history;
+        std::memcpy(&history, z, sizeof history);
+        history = decay[k] * history + change;
+        std::memcpy(z, &history, sizeof history);
+        sum = gain[k] * history + sum;
+      }
+      sum *= scale;
+      std::memcpy(loss + j, &sum, sizeof sum);
     }
-    sum *= scale;
-    std::memcpy(loss + j, &sum, sizeof sum);
   }
-  for (; j < points; ++j) {
-    const double change = flowNew[j] - flowOld[j];
-    double sum = 0.0;
+  for (; j < points; ++j) updatePoint<kBaselineFused>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+}
+
+#if SURGE_INSTRUCTION_SET_VERSIONS
+// Blocks of four (AVX2) or eight (AVX-512) points run through all terms with ΔQ and the running sum in
+// registers, so each term-point costs one load and one store of z_k; the last points alone. Written
+// with intrinsics, twice: one generic body over eight-lane arrays with std::fma per lane, tried for
+// all versions, kept the lanes in memory (5.5 against 3.0 ns per node-step, docs/performance.md).
+__attribute__((target("avx2,fma"))) void convolutionUpdateAvx2Fma(int terms, int points, const double* __restrict decay,
+                                                                  const double* __restrict gain,
+                                                                  const double* __restrict flowNew,
+                                                                  const double* __restrict flowOld,
+                                                                  double* __restrict state, double* __restrict loss,
+                                                                  double scale) {
+  const std::size_t stride = static_cast<std::size_t>(points);
+  int j = 0;
+  for (; j + 4 <= points; j += 4) {
+    const __m256d change = _mm256_sub_pd(_mm256_loadu_pd(flowNew + j), _mm256_loadu_pd(flowOld + j));
+    __m256d sum = _mm256_setzero_pd();
     for (int k = 0; k < terms; ++k) {
-      double& y = state[k * stride + j];
-      y = decay[k] * y + gain[k] * change;
-      sum += y;
+      double* z = state + k * stride + j;
+      const __m256d history = _mm256_fmadd_pd(_mm256_set1_pd(decay[k]), _mm256_loadu_pd(z), change);
+      _mm256_storeu_pd(z, history);
+      sum = _mm256_fmadd_pd(_mm256_set1_pd(gain[k]), history, sum);
     }
-    loss[j] = sum * scale;
+    _mm256_storeu_pd(loss + j, _mm256_mul_pd(sum, _mm256_set1_pd(scale)));
   }
+  for (; j < points; ++j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+}
+
+__attribute__((target("avx512f,avx2,fma"))) void convolutionUpdateAvx512(int terms, int points,
+                                                                         const double* __restrict decay,
+                                                                         const double* __restrict gain,
+                                                                         const double* __restrict flowNew,
+                                                                         const double* __restrict flowOld,
+                                                                         double* __restrict state,
+                                                                         double* __restrict loss, double scale) {
+  const std::size_t stride = static_cast<std::size_t>(points);
+  int j = 0;
+  for (; j + 8 <= points; j += 8) {
+    const __m512d change = _mm512_sub_pd(_mm512_loadu_pd(flowNew + j), _mm512_loadu_pd(flowOld + j));
+    __m512d sum = _mm512_setzero_pd();
+    for (int k = 0; k < terms; ++k) {
+      double* z = state + k * stride + j;
+      const __m512d history = _mm512_fmadd_pd(_mm512_set1_pd(decay[k]), _mm512_loadu_pd(z), change);
+      _mm512_storeu_pd(z, history);
+      sum = _mm512_fmadd_pd(_mm512_set1_pd(gain[k]), history, sum);
+    }
+    _mm512_storeu_pd(loss + j, _mm512_mul_pd(sum, _mm512_set1_pd(scale)));
+  }
+  for (; j < points; ++j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+}
+#endif
+
+using ConvolutionUpdateFunction = void (*)(int, int, const double*, const double*, const double*, const double*,
+                                           double*, double*, double);
+
+ConvolutionUpdateFunction convolutionUpdateFor(InstructionSet set) {
+#if SURGE_INSTRUCTION_SET_VERSIONS
+  if (set == InstructionSet::avx512) return &convolutionUpdateAvx512;
+  if (set == InstructionSet::avx2Fma) return &convolutionUpdateAvx2Fma;
+#else
+  (void)set;
+#endif
+  return &convolutionUpdateBaseline;
 }
 
 }  // namespace
 
 void ConvolutionFriction::update(const double* flowNew, const double* flowOld) {
-  convolutionUpdate(terms_, points_, decay_.data(), gain_.data(), flowNew, flowOld, state_.data(), headLoss_.data(),
-                    lossPerFlow_);
+  convolutionUpdateFor(instructionSet_)(terms_, points_, decay_.data(), gain_.data(), flowNew, flowOld, state_.data(),
+                                        headLoss_.data(), lossPerFlow_);
 }
 
 std::string ConvolutionFriction::describe() const {

@@ -10,6 +10,7 @@
 
 #include "surge/network_definition.hpp"
 #include "surge/weighting.hpp"
+#include "util/instruction_set.hpp"
 
 namespace surge {
 
@@ -30,13 +31,15 @@ class UnsteadyFriction {
   std::vector<double> headLoss_;
 };
 
-// Exponential-sum convolution (Zielke, Vardy–Brown, the seed's two terms): one state y_k per term and
-// grid point, y_k ← a_k y_k + b_k ΔQ, J_u ∝ Σ y_k. O(terms) per point per step.
+// Exponential-sum convolution (Zielke, Vardy–Brown, the seed's two terms): y_k ← a_k y_k + b_k ΔQ per
+// term and grid point, J_u ∝ Σ y_k, kept as z_k = y_k / b_k (z_k ← a_k z_k + ΔQ, Σ y_k = Σ b_k z_k).
+// O(terms) per point per step.
 class ConvolutionFriction final : public UnsteadyFriction {
  public:
-  // lossPerFlow = Δx · 16 ν / (g d² A): head loss per reach per unit Σ y (y in m³/s).
+  // lossPerFlow = Δx · 16 ν / (g d² A): head loss per reach per unit Σ y (y in m³/s). `instructionSet`
+  // picks the update's version, as for the MOC kernel (one not available here runs the baseline).
   ConvolutionFriction(const ExponentialSum& weighting, ConvolutionUpdate form, double dimensionlessStep, int points,
-                      double lossPerFlow);
+                      double lossPerFlow, InstructionSet instructionSet = selectedInstructionSet());
   void update(const double* flowNew, const double* flowOld) override;
   std::size_t stateSize() const override { return state_.size(); }
   std::string describe() const override;
@@ -45,10 +48,11 @@ class ConvolutionFriction final : public UnsteadyFriction {
  private:
   std::string name_;
   ConvolutionUpdate form_;
+  InstructionSet instructionSet_;
   int terms_, points_;
   double lossPerFlow_;
   std::vector<double> decay_, gain_;  // a_k, b_k
-  std::vector<double> state_;         // [term][point]
+  std::vector<double> state_;         // z_k, [term][point]
 };
 
 // Instantaneous-acceleration model (Brunone, Vítkovský sign-corrected):

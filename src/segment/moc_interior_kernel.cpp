@@ -2,42 +2,10 @@
 #include "segment/moc_interior_kernel.hpp"
 
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
-#include <optional>
-
-// On x86-64 whether or not SURGE_VECTOR_CLONES is on, so that a build without the clones still
-// runs the fused versions where the processor has FMA.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SURGE_MOC_KERNEL_VERSIONS 1
-#else
-#define SURGE_MOC_KERNEL_VERSIONS 0
-#endif
-
-// Whether the baseline version fuses its multiply-adds: where the compilation target has a fast
-// FMA (aarch64, or x86-64 built with -mfma), so that it rounds like the AVX2 and AVX-512 versions.
-// Baseline x86-64 has no FMA instruction, and glibc's exact fma() there costs about 9 ns per point
-// against 1 ns for the unfused loop, so it multiplies and adds (two roundings).
-#if defined(FP_FAST_FMA)
-constexpr bool kBaselineFused = true;
-#else
-constexpr bool kBaselineFused = false;
-#endif
 
 namespace surge {
 
 namespace {
-
-// a·b + c: one rounding (std::fma) in the fused versions, two in the unfused baseline. The build has
-// -ffp-contract=off, so the compiler never fuses on its own and each version rounds as written.
-template <bool kFused>
-[[gnu::always_inline]] inline double multiplyAdd(double a, double b, double c) {
-  if constexpr (kFused) {
-    return std::fma(a, b, c);
-  } else {
-    return a * b + c;
-  }
-}
 
 // One interior point i: the characteristics C_P (from i − 1) and C_M (from i + 1), and with friction
 // the impedances B_P = B + R|Q_{i−1}| + R_lin and B_M = B + R|Q_{i+1}| + R_lin of the semi-implicit form.
@@ -157,7 +125,7 @@ template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFu
   }
 
 SURGE_MOC_INTERIOR_VERSION(mocInteriorBaseline, kBaselineFused, )
-#if SURGE_MOC_KERNEL_VERSIONS
+#if SURGE_INSTRUCTION_SET_VERSIONS
 SURGE_MOC_INTERIOR_VERSION(mocInteriorAvx2Fma, true, __attribute__((target("avx2,fma"))))
 // "avx2,fma" too: AVX-512F has fused multiply-adds for scalars and 512-bit vectors only, and without
 // the 128- and 256-bit forms GCC left the loops' remainders scalar (15 % slower on a grid of pipes
@@ -168,7 +136,7 @@ SURGE_MOC_INTERIOR_VERSION(mocInteriorAvx512, true, __attribute__((target("avx51
 
 template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope>
 MocInteriorKernel version(InstructionSet set) {
-#if SURGE_MOC_KERNEL_VERSIONS
+#if SURGE_INSTRUCTION_SET_VERSIONS
   if (set == InstructionSet::avx512) return &mocInteriorAvx512<kFriction, kUnsteady, kEnvelope>;
   if (set == InstructionSet::avx2Fma) return &mocInteriorAvx2Fma<kFriction, kUnsteady, kEnvelope>;
 #else
@@ -184,75 +152,6 @@ MocInteriorKernel version(bool unsteady, bool envelope, InstructionSet set) {
 }
 
 }  // namespace
-
-bool instructionSetAvailable(InstructionSet set) {
-  if (set == InstructionSet::baseline) return true;
-#if SURGE_MOC_KERNEL_VERSIONS
-  __builtin_cpu_init();
-  const bool avx2Fma = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return set == InstructionSet::avx512 ? avx2Fma && __builtin_cpu_supports("avx512f") : avx2Fma;
-#else
-  return false;
-#endif
-}
-
-bool fusesMultiplyAdds(InstructionSet set) { return set != InstructionSet::baseline || kBaselineFused; }
-
-InstructionSet widestInstructionSet() {
-  static const InstructionSet widest = instructionSetAvailable(InstructionSet::avx512)    ? InstructionSet::avx512
-                                       : instructionSetAvailable(InstructionSet::avx2Fma) ? InstructionSet::avx2Fma
-                                                                                          : InstructionSet::baseline;
-  return widest;
-}
-
-const char* instructionSetName(InstructionSet set) {
-  switch (set) {
-    case InstructionSet::avx2Fma: return "avx2";
-    case InstructionSet::avx512: return "avx512";
-    case InstructionSet::baseline: break;
-  }
-  return "baseline";
-}
-
-namespace {
-
-constexpr InstructionSet kInstructionSets[] = {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512};
-
-// SURGE_MOC_KERNEL, when set and not empty.
-const char* requestedInstructionSet() {
-  const char* requested = std::getenv("SURGE_MOC_KERNEL");
-  return requested != nullptr && *requested != '\0' ? requested : nullptr;
-}
-
-// The available set SURGE_MOC_KERNEL names, or none.
-std::optional<InstructionSet> requestedAvailableInstructionSet() {
-  const char* requested = requestedInstructionSet();
-  if (requested == nullptr) return std::nullopt;
-  for (const InstructionSet set : kInstructionSets) {
-    if (instructionSetAvailable(set) && std::strcmp(requested, instructionSetName(set)) == 0) return set;
-  }
-  return std::nullopt;
-}
-
-}  // namespace
-
-std::string instructionSetRequestProblem() {
-  const char* requested = requestedInstructionSet();
-  if (requested == nullptr || requestedAvailableInstructionSet()) return {};
-  std::string available;
-  for (const InstructionSet set : kInstructionSets) {
-    if (!instructionSetAvailable(set)) continue;
-    if (!available.empty()) available += ", ";
-    available += instructionSetName(set);
-  }
-  return "SURGE_MOC_KERNEL=" + std::string(requested) + ": no such MOC kernel version on this build and processor (expected one of: " +
-         available + ")";
-}
-
-InstructionSet selectedInstructionSet() {
-  static const InstructionSet selected = requestedAvailableInstructionSet().value_or(widestInstructionSet());
-  return selected;
-}
 
 MocInteriorKernel mocInteriorKernel(SteadyFrictionKind friction, bool unsteady, bool envelope, InstructionSet set) {
   switch (friction) {

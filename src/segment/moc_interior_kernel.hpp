@@ -6,31 +6,10 @@
 // last place per step (tests/unit/moc_interior_kernel_test.cpp).
 #pragma once
 
-#include <string>
-
 #include "friction/steady_friction.hpp"
+#include "util/instruction_set.hpp"
 
 namespace surge {
-
-// Baseline x86-64 (or the target's own), AVX2 with FMA, AVX-512.
-enum class InstructionSet { baseline, avx2Fma, avx512 };
-
-// The name SURGE_MOC_KERNEL uses for `set`: baseline, avx2 or avx512.
-const char* instructionSetName(InstructionSet set);
-// Whether `set` was compiled in (x86-64 with GCC or Clang) and this processor has it.
-bool instructionSetAvailable(InstructionSet set);
-// The widest available set.
-InstructionSet widestInstructionSet();
-// Whether the version for `set` rounds a·b + c once (std::fma) or twice.
-bool fusesMultiplyAdds(InstructionSet set);
-
-// The version MOC pipes run: the one the environment variable SURGE_MOC_KERNEL names (`baseline`,
-// `avx2` or `avx512`; to check a version's whole-run results on a processor that would pick
-// another), else the widest. A name that is unknown or unavailable here is ignored by this function;
-// instructionSetRequestProblem() says what is wrong with it, and the command line refuses to run.
-InstructionSet selectedInstructionSet();
-// Empty when SURGE_MOC_KERNEL is unset, empty or names an available version; else the message.
-std::string instructionSetRequestProblem();
 
 // How the steady friction enters (SteadyFrictionKind): none; the frozen law R|Q| + R_lin evaluated at
 // each foot; quasi-steady, its impedance per point precomputed in F.

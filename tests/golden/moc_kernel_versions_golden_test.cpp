@@ -1,4 +1,5 @@
-// Whole runs on each MOC kernel version (SURGE_MOC_KERNEL, src/segment/moc_interior_kernel.hpp):
+// Whole runs on each MOC kernel version (SURGE_MOC_KERNEL, src/util/instruction_set.hpp; it also picks
+// the convolution friction update's version, friction/unsteady_friction.cpp):
 // every shipped network against its golden series. The goldens are recorded with the widest version
 // of the recording machine; the fused versions reproduce them bit for bit (the unit test compares the
 // versions), and the unfused baseline that x86-64 processors without FMA run must stay within the

@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <random>
+#include <vector>
 
 #include "friction/direct_convolution.hpp"
 #include "friction/unsteady_friction.hpp"
 #include "surge/weighting.hpp"
+#include "util/instruction_set.hpp"
 
 namespace surge {
 namespace {
@@ -137,6 +140,70 @@ TEST(Convolution, ExponentialSumsAgainstTheExactZielkeConvolution) {
     }
     EXPECT_GT(error["trikha"], 0.2) << steps;
     for (auto& [name, value] : error) RecordProperty(name + "_error_steps_" + std::to_string(steps), std::to_string(value));
+  }
+}
+
+
+// The update's versions (the state kept as z_k = y_k / b_k, updated with multiply-adds) against the
+// textbook recursion y_k ← a_k y_k + b_k ΔQ, J = s Σ y_k evaluated in long double, on pipes of 1 to 20
+// points (every remainder of the 4- and 8-point blocks, with 0, 1 and 2 blocks) and the rig's 762,
+// over random flow histories. Fused versions must agree bit for bit (the same multiply-adds in the
+// same order); every version must stay within the rounding of its arithmetic: each step adds at most
+// 2·terms + 2 roundings of relative size 2⁻⁵³ to the largest term, and a stable recursion (a_k < 1)
+// does not amplify them, so after n steps the error is below n (2 terms + 2) 2⁻⁵³ s max Σ_k |y_k|.
+TEST(Convolution, EveryVersionFollowsTheRecursionAndTheFusedOnesGiveTheSameBits) {
+  const ExponentialSum set = *zielkeWeightingSet("kagawa");
+  const int terms = static_cast<int>(set.weights.size());
+  const double step = 1.6e-7, scale = 3.7;
+  const int steps = 200;
+  const InstructionSet sets[] = {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512};
+  std::vector<int> pointCounts;
+  for (int points = 1; points <= 20; ++points) pointCounts.push_back(points);
+  pointCounts.push_back(762);
+  for (const int points : pointCounts) {
+    std::mt19937_64 random(points);
+    std::uniform_real_distribution<double> flow(-1e-4, 1e-4);
+    std::vector<std::vector<double>> levels(steps + 1, std::vector<double>(points));
+    for (auto& level : levels) {
+      for (double& q : level) q = flow(random);
+    }
+    // The long-double reference with the constructor's coefficients (exact_linear).
+    std::vector<long double> y(static_cast<std::size_t>(terms) * points, 0.0L), reference(points);
+    std::vector<std::vector<double>> results;
+    long double largest = 0.0L;
+    std::vector<InstructionSet> ran;
+    for (const InstructionSet version : sets) {
+      if (!instructionSetAvailable(version)) continue;
+      ran.push_back(version);
+      ConvolutionFriction friction(set, ConvolutionUpdate::exact_linear, step, points, scale, version);
+      for (int n = 1; n <= steps; ++n) friction.update(levels[n].data(), levels[n - 1].data());
+      results.emplace_back(friction.headLoss(), friction.headLoss() + points);
+    }
+    for (int n = 1; n <= steps; ++n) {
+      for (int j = 0; j < points; ++j) {
+        long double sum = 0.0L, magnitude = 0.0L;
+        for (int k = 0; k < terms; ++k) {
+          const long double nDt = static_cast<long double>(set.exponents[k]) * step;
+          const long double a = std::exp(-nDt), b = set.weights[k] * -std::expm1(-nDt) / nDt;
+          long double& history = y[static_cast<std::size_t>(k) * points + j];
+          history = a * history + b * (static_cast<long double>(levels[n][j]) - levels[n - 1][j]);
+          sum += history;
+          magnitude += std::abs(history);
+        }
+        reference[j] = scale * sum;
+        largest = std::max(largest, scale * magnitude);
+      }
+    }
+    const double bound = static_cast<double>(steps * (2 * terms + 2) * std::ldexp(1.0L, -53) * largest);
+    for (std::size_t v = 0; v < ran.size(); ++v) {
+      double worst = 0.0;
+      for (int j = 0; j < points; ++j) worst = std::max(worst, static_cast<double>(std::abs(results[v][j] - reference[j])));
+      EXPECT_LE(worst, bound) << instructionSetName(ran[v]) << ", " << points << " points";
+      if (fusesMultiplyAdds(ran[v]) && fusesMultiplyAdds(ran.back())) {
+        EXPECT_EQ(std::memcmp(results[v].data(), results.back().data(), points * sizeof(double)), 0)
+            << instructionSetName(ran[v]) << " against " << instructionSetName(ran.back()) << ", " << points << " points";
+      }
+    }
   }
 }
 
