@@ -25,20 +25,23 @@ void writeRunOutputs(const Simulation& simulation, const std::string& directory)
 // Streams DIR/results.h5 while `simulation` runs (what `surge run` does): the file is created under
 // the temporary name DIR/.results.h5.partial (checked writable before the first step), every
 // recorder block is appended as it fills, and commit() adds the envelopes, writes summary.json and
-// renames both. When the run leaves a hardware thread idle (FileWork::alongsideWhenIdle), the file's
-// groups, datasets and attributes are made, and its blocks written from copies, on that thread
-// while the run steps; otherwise on the run's thread, the datasets before the first step.
+// renames both. With FileWork::alongside (the default) the file's groups, datasets and attributes are
+// made, and its blocks written from copies, on a thread of its own while the run steps, also when
+// every hardware thread steps (that work is serial and waits on HDF5 and the kernel; it fills the
+// time the stepping threads spend at their barriers: docs/performance.md §Threads). With
+// FileWork::onRunThread, or when no thread can be had, all of it is done on the run's thread, the
+// datasets before the first step.
 // Destroyed without commit() (a NumericalFailure, any exception), it removes the temporary files,
 // and DIR itself when it created it, so no partial or corrupt output is left behind. Must be
 // created before the first step; `simulation` must outlive it (its destructor may wait for the
 // file's thread, which reads the simulation). Throws OutputError, also from a block handed on or
 // from commit() when the work on the file's thread failed (e.g. a full disk): the next block after
 // the failure, or the commit, reports it.
-enum class FileWork { alongsideWhenIdle, onRunThread };
+enum class FileWork { alongside, onRunThread };
 
 class StreamedRunOutputs final : public RecordingSink {
  public:
-  StreamedRunOutputs(Simulation& simulation, const std::string& directory, FileWork work = FileWork::alongsideWhenIdle);
+  StreamedRunOutputs(Simulation& simulation, const std::string& directory, FileWork work = FileWork::alongside);
   ~StreamedRunOutputs() override;
   StreamedRunOutputs(const StreamedRunOutputs&) = delete;
   StreamedRunOutputs& operator=(const StreamedRunOutputs&) = delete;

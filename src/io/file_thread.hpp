@@ -1,7 +1,7 @@
 // A thread of its own for the work on one output file (results_writer.cpp): tasks run one at a time,
-// in the order they were submitted, while the run's thread goes on stepping. It is used when the run
-// leaves a hardware thread idle, so that creating results.h5 and writing its blocks (system calls and
-// the kernel's page-cache work: 10 % of the reference rig sampled at every step) leave the stepping.
+// in the order they were submitted, while the run's thread goes on stepping, so that creating
+// results.h5 and writing its blocks (system calls and the kernel's page-cache work: 10 % of the
+// reference rig sampled at every step) leave the stepping.
 #pragma once
 
 #include <condition_variable>

@@ -13,7 +13,6 @@
 #include <exception>
 #include <fstream>
 #include <system_error>
-#include <thread>
 
 #include "io/file_thread.hpp"
 #include "io/results_file.hpp"
@@ -120,7 +119,7 @@ struct StreamedRunOutputs::State {
   fs::path createdDirectory{};
   std::unique_ptr<ResultsFile> file{};
   double creationSeconds = 0.0;  // written by whichever thread creates the file
-  // The thread that creates the file and writes its blocks, when the run leaves one idle; declared
+  // The thread that creates the file and writes its blocks (FileWork::alongside); declared
   // after `file`, which its tasks use, so that it is stopped first.
   std::unique_ptr<FileThread> fileThread{};
   bool committed = false;
@@ -169,12 +168,12 @@ StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string
       // Creating results.h5 is serial HDF5 work, one object at a time (1.1 s for the 46 000 series
       // of a 10 226-pipe network, longer than 10 s of its stepping at dx = 10 m on one thread), and
       // each block written is system calls and the kernel's page-cache work (10 % of the reference
-      // rig's stepping when it is sampled at every step). When the run leaves a hardware thread
-      // idle, both are done on it while the run steps. Otherwise (every core steps) the file is
-      // created here, before the run, and the blocks written as they fill, as a thread of their
-      // own would only take a core from the stepping.
-      const unsigned hardwareThreads = std::thread::hardware_concurrency();
-      if (work == FileWork::alongsideWhenIdle && static_cast<unsigned>(simulation.threads()) < hardwareThreads) {
+      // rig's stepping when it is sampled at every step). Both are done on a thread of their own
+      // while the run steps. Also when every hardware thread steps: that thread then shares the
+      // cores with the stepping, which it slows, but the total is shorter than doing the file's
+      // work first (the grid at dx = 2.5 m, 10 s, two threads on two cores: 4.9 against 7.4 s,
+      // docs/performance.md §Threads).
+      if (work == FileWork::alongside) {
         try {
           state.fileThread = std::make_unique<FileThread>(kQueuedCopiesLimitBytes);
         } catch (const std::system_error&) {  // no thread to be had: everything on this one, as below

@@ -427,10 +427,10 @@ TEST(InvalidInputCommandLine, RunOfAGoodFileWritesItsOutputs) {
 // left behind: here a file-size limit of 256 KB (`ulimit -f`, SIGXFSZ ignored so that writes fail
 // with EFBIG as on a full disk). The limit stops HDF5's own writes while results.h5 is made: HDF5
 // 1.10 can then not close the file, and its termination at exit used to crash (exit by signal 11)
-// after the error was reported. The rig sampled at every step (8 MB of series) on one thread: the
-// file is made on the idle hardware thread; the 182-pipe grid on every hardware thread
-// (`--threads 0`): made on the run's thread (on a machine of more than 182 hardware threads, on
-// the idle one as well).
+// after the error was reported. The rig sampled at every step (8 MB of series) on one thread, and the
+// 182-pipe grid on every hardware thread (`--threads 0`): the file is made on its own thread while
+// either steps (the run's thread makes it only where no thread can be had, which the library's
+// FileWork::onRunThread tests in streamed_results_test.cpp).
 TEST(InvalidInputCommandLine, AnUnwritableResultsFileExitsFourAndLeavesNothing) {
   const std::vector<std::pair<std::string, std::string>> runs{
       {"networks/martins2016_test1.yaml", " --sampling-interval 1e-9 --threads 1"},

@@ -227,7 +227,7 @@ TEST(StreamedResults, ExactNumberOfRowsWhenTheRunIsNotWholeBlocks) {
 }
 
 // Streams `simulation`'s run into `out` and returns the bytes of the committed results.h5.
-std::string streamedFileBytes(Simulation& simulation, const fs::path& out, FileWork work = FileWork::alongsideWhenIdle) {
+std::string streamedFileBytes(Simulation& simulation, const fs::path& out, FileWork work = FileWork::alongside) {
   StreamedRunOutputs outputs(simulation, out.string(), work);
   simulation.run();
   outputs.commit();
@@ -260,13 +260,12 @@ NetworkDefinition gridOf(double duration) {
   return grid;
 }
 
-// results.h5 is created on a thread of its own while the run steps when the run leaves a hardware
-// thread idle, and before the run when every hardware thread steps (results_writer.cpp). Both ways
-// write the same bytes: the 182-pipe grid on one thread (alongside) and on all hardware threads
-// (before), which the thread count does not change (determinism_test.cpp).
+// results.h5 is created on a thread of its own while the run steps (FileWork::alongside), or on the
+// run's thread before the first step (FileWork::onRunThread, and where no thread can be had;
+// results_writer.cpp). Both ways write the same bytes: the 182-pipe grid on one thread (alongside)
+// and on all hardware threads (before), which the thread count does not change (determinism_test.cpp).
 TEST(StreamedResults, FileCreatedAlongsideTheRunIsTheFileCreatedBeforeIt) {
-  const unsigned hardwareThreads = std::thread::hardware_concurrency();
-  if (hardwareThreads < 2) GTEST_SKIP() << "one hardware thread: the file is always created before the run";
+  const unsigned hardwareThreads = std::max(1u, std::thread::hardware_concurrency());
   if (hardwareThreads > gridOf(0.2).pipes.size()) GTEST_SKIP() << "more hardware threads than the grid has pipes";
   const fs::path directory = scratchDirectory("alongside");
   std::string bytes[2];
@@ -274,7 +273,8 @@ TEST(StreamedResults, FileCreatedAlongsideTheRunIsTheFileCreatedBeforeIt) {
     Simulation simulation(gridOf(0.2));
     simulation.setThreads(run == 0 ? 1 : static_cast<int>(hardwareThreads));
     ASSERT_EQ(simulation.threads(), run == 0 ? 1 : static_cast<int>(hardwareThreads));
-    bytes[run] = streamedFileBytes(simulation, directory / std::to_string(run));
+    bytes[run] = streamedFileBytes(simulation, directory / std::to_string(run),
+                                   run == 0 ? FileWork::alongside : FileWork::onRunThread);
   }
   EXPECT_GT(bytes[0].size(), 100000u);
   EXPECT_TRUE(bytes[0] == bytes[1]) << "the file created alongside the run differs from the one created before it";
@@ -291,16 +291,15 @@ NetworkDefinition referenceRigSampledEveryStep(double duration) {
   return network;
 }
 
-// With a hardware thread idle, the blocks go to the file's thread as copies and are written there
-// while the run steps (results_writer.cpp); written on the run's thread instead, they make the same
-// bytes: the rig, one pipe, runs on one thread either way.
+// Alongside, the blocks go to the file's thread as copies and are written there while the run steps
+// (results_writer.cpp); written on the run's thread instead, they make the same bytes: the rig, one
+// pipe, runs on one thread either way.
 TEST(StreamedResults, BlocksWrittenAlongsideTheRunAreTheBlocksWrittenOnItsThread) {
-  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one hardware thread: blocks are always written by the run";
   const fs::path directory = scratchDirectory("blocks_alongside");
   std::string bytes[2];
-  for (const FileWork work : {FileWork::alongsideWhenIdle, FileWork::onRunThread}) {
+  for (const FileWork work : {FileWork::alongside, FileWork::onRunThread}) {
     Simulation simulation(referenceRigSampledEveryStep(0.2));
-    const int run = work == FileWork::alongsideWhenIdle ? 0 : 1;
+    const int run = work == FileWork::alongside ? 0 : 1;
     bytes[run] = streamedFileBytes(simulation, directory / std::to_string(run), work);
     EXPECT_EQ(simulation.recording().sampleRowsPerBlock, 1024u);
     EXPECT_EQ(simulation.recording().plannedSamples, 12501u);  // 12 blocks handed on during the run, and the last
@@ -320,8 +319,8 @@ TEST(StreamedResults, AWriteThatFailsDuringTheRunIsAnOutputErrorAndLeavesNothing
   ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &unlimited), 0);
   // Past the limit a write fails with EFBIG, once SIGXFSZ (which would end the process) is ignored.
   const auto previousHandler = std::signal(SIGXFSZ, SIG_IGN);
-  for (const FileWork work : {FileWork::alongsideWhenIdle, FileWork::onRunThread}) {
-    SCOPED_TRACE(work == FileWork::alongsideWhenIdle ? "alongside" : "on the run's thread");
+  for (const FileWork work : {FileWork::alongside, FileWork::onRunThread}) {
+    SCOPED_TRACE(work == FileWork::alongside ? "alongside" : "on the run's thread");
     std::string message;
     try {
       Simulation simulation(referenceRigSampledEveryStep(0.5));
@@ -359,24 +358,26 @@ TEST(StreamedResults, AWriteThatFailsDuringTheRunIsAnOutputErrorAndLeavesNothing
 
 // A results.h5 that cannot be created (its temporary name is taken by a directory) is an
 // OutputError before the first step, whether the datasets are then made before the run or
-// alongside it, and nothing of the run is left behind.
+// alongside it, on one thread or on every hardware thread, and nothing of the run is left behind.
 TEST(StreamedResults, AFileThatCannotBeCreatedIsAnOutputErrorAndLeavesNothing) {
   const unsigned hardwareThreads = std::max(1u, std::thread::hardware_concurrency());
   const fs::path directory = scratchDirectory("uncreatable");
-  for (int threads : {1, static_cast<int>(hardwareThreads)}) {
-    SCOPED_TRACE(std::to_string(threads) + " threads");
-    Simulation simulation(gridOf(0.2));
-    simulation.setThreads(threads);
-    fs::create_directories(directory / ".results.h5.partial");
-    try {
-      StreamedRunOutputs outputs(simulation, directory.string());
-      ADD_FAILURE() << "no error before the run";
-    } catch (const OutputError& error) {
-      EXPECT_NE(std::string(error.what()).find("results.h5"), std::string::npos) << error.what();
+  for (const FileWork work : {FileWork::alongside, FileWork::onRunThread}) {
+    for (int threads : {1, static_cast<int>(hardwareThreads)}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads, " + (work == FileWork::alongside ? "alongside" : "on the run's thread"));
+      Simulation simulation(gridOf(0.2));
+      simulation.setThreads(threads);
+      fs::create_directories(directory / ".results.h5.partial");
+      try {
+        StreamedRunOutputs outputs(simulation, directory.string(), work);
+        ADD_FAILURE() << "no error before the run";
+      } catch (const OutputError& error) {
+        EXPECT_NE(std::string(error.what()).find("results.h5"), std::string::npos) << error.what();
+      }
+      EXPECT_FALSE(fs::exists(directory / "results.h5"));
+      EXPECT_FALSE(fs::exists(directory / "summary.json"));
+      EXPECT_FALSE(fs::exists(directory / ".summary.json.partial"));
     }
-    EXPECT_FALSE(fs::exists(directory / "results.h5"));
-    EXPECT_FALSE(fs::exists(directory / "summary.json"));
-    EXPECT_FALSE(fs::exists(directory / ".summary.json.partial"));
   }
   fs::remove_all(directory);
 }
