@@ -15,8 +15,10 @@ namespace surge {
 
 namespace {
 
-// A version the processor lacks would fault at its first instruction.
-InstructionSet instructionAvailableOrBaseline(InstructionSet set) {
+// A version the processor lacks would fault at its first instruction: the widest available one no
+// wider than `set` instead.
+InstructionSet widestAvailableUpTo(InstructionSet set) {
+  if (set == InstructionSet::avx512 && !instructionSetAvailable(set)) set = InstructionSet::avx2Fma;
   return instructionSetAvailable(set) ? set : InstructionSet::baseline;
 }
 
@@ -28,7 +30,7 @@ ConvolutionFriction::ConvolutionFriction(const ExponentialSum& weighting, Convol
     : UnsteadyFriction(points),
       name_(weighting.name),
       form_(form),
-      instructionSet_(instructionAvailableOrBaseline(instructionSet)),
+      instructionSet_(widestAvailableUpTo(instructionSet)),
       terms_(static_cast<int>(weighting.weights.size())),
       points_(points),
       lossPerFlow_(lossPerFlow),
@@ -54,8 +56,8 @@ namespace {
 // The state is each term's decayed sum of flow changes, z_k = y_k / b_k, so that a term costs two
 // multiply-adds, z_k ← a_k z_k + ΔQ and S ← b_k z_k + S, instead of two multiplies and two adds for
 // y_k ← a_k y_k + b_k ΔQ, S ← S + y_k: on the Intel machine the update is bound by its arithmetic and
-// its stores, not by the cache (a 200-reach pipe, all in L1, costs within 10 % of a 761-reach one;
-// docs/performance.md §Kernels), and the fused form was 12–16 % faster per node-step. S is the same
+// its stores more than by the cache (a 200-reach pipe, all in L1, cost 2.8–3.0 ns per node-step
+// against 3.4–3.5 ns for a 761-reach one; docs/performance.md §Kernels), and the fused form was 12–16 % faster per node-step. S is the same
 // sum, Σ b_k z_k = Σ y_k; only the rounding differs. Every point adds its terms in the order
 // k = 0, 1, … in every version; the fused versions (AVX2 + FMA, AVX-512, and the baseline where the
 // target has a fast FMA) round each multiply-add once and so give the same bits, the unfused x86-64

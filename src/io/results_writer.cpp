@@ -171,8 +171,9 @@ StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string
       // rig's stepping when it is sampled at every step). Both are done on a thread of their own
       // while the run steps. Also when every hardware thread steps: that thread then shares the
       // cores with the stepping, which it slows, but the total is shorter than doing the file's
-      // work first (the grid at dx = 2.5 m, 10 s, two threads on two cores: 4.9 against 7.4 s,
-      // docs/performance.md §Threads).
+      // work first (the 10 226-pipe grid, 10 s, two threads on two cores: medians 2.66 against
+      // 3.06 s at dx = 10 m, 5.69–6.10 against 6.09–6.97 s at dx = 2.5 m; docs/performance.md
+      // §Threads).
       if (work == FileWork::alongside) {
         try {
           state.fileThread = std::make_unique<FileThread>(kQueuedCopiesLimitBytes);

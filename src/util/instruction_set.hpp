@@ -21,9 +21,10 @@ namespace surge {
 
 // Whether the baseline versions fuse their multiply-adds: where the compilation target has a fast
 // FMA (aarch64, or x86-64 built with -mfma), so that they round like the AVX2 and AVX-512 versions.
+// GCC says so with FP_FAST_FMA; Clang defines only the target's macros (__FMA__, __ARM_FEATURE_FMA).
 // Baseline x86-64 has no FMA instruction, and glibc's exact fma() there costs about 9 ns per point
 // against 1 ns for the unfused loop, so it multiplies and adds (two roundings).
-#if defined(FP_FAST_FMA)
+#if defined(FP_FAST_FMA) || defined(__FMA__) || defined(__ARM_FEATURE_FMA)
 inline constexpr bool kBaselineFused = true;
 #else
 inline constexpr bool kBaselineFused = false;

@@ -3,10 +3,10 @@
 // fixed lane order written in the source) and built with -ffp-contract=off, so every clone rounds
 // every operation the same way: results are bitwise identical whichever runs (the golden tests hold
 // on any machine), only the speed differs. AVX-512 halves the instructions again on machines that
-// have it (docs/performance.md). The MOC interior kernel has explicit versions instead, for the fused
-// multiply-adds of its AVX2 and AVX-512 versions (an AVX2 clone has no FMA, and "arch=x86-64-v3"
-// clones are checked by processor model before GCC 12) and so that a test can run each one
-// (segment/moc_interior_kernel.hpp).
+// have it (docs/performance.md). The MOC interior kernel and the convolution friction update have
+// explicit versions instead, for the fused multiply-adds of their AVX2 and AVX-512 versions (an AVX2
+// clone has no FMA, and "arch=x86-64-v3" clones are checked by processor model before GCC 12) and so
+// that a test can run each one (util/instruction_set.hpp).
 #pragma once
 
 #if defined(SURGE_VECTOR_CLONES) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))

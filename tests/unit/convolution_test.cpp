@@ -144,64 +144,100 @@ TEST(Convolution, ExponentialSumsAgainstTheExactZielkeConvolution) {
 }
 
 
-// The update's versions (the state kept as z_k = y_k / b_k, updated with multiply-adds) against the
-// textbook recursion y_k ← a_k y_k + b_k ΔQ, J = s Σ y_k evaluated in long double, on pipes of 1 to 20
-// points (every remainder of the 4- and 8-point blocks, with 0, 1 and 2 blocks) and the rig's 762,
-// over random flow histories. Fused versions must agree bit for bit (the same multiply-adds in the
-// same order); every version must stay within the rounding of its arithmetic: each step adds at most
-// 2·terms + 2 roundings of relative size 2⁻⁵³ to the largest term, and a stable recursion (a_k < 1)
-// does not amplify them, so after n steps the error is below n (2 terms + 2) 2⁻⁵³ s max Σ_k |y_k|.
-TEST(Convolution, EveryVersionFollowsTheRecursionAndTheFusedOnesGiveTheSameBits) {
+// The update's versions (the state kept as z_k = y_k / b_k, updated with multiply-adds), on pipes of
+// 1 to 20 points (every remainder of the 4- and 8-point blocks, with 0, 1 and 2 blocks) and the rig's
+// 762, over random flow histories, at the rig's Δτ (a_k from 0.95 to 1) and at a stiff one (Δτ = 1e-4,
+// nΔτ up to 35: a_k down to 6e-16).
+//  * Bit for bit against the same update written out per point in plain double, in the same term
+//    order: fused (std::fma) for the versions that fuse, a·b + c for the unfused baseline. This holds
+//    on any machine, whichever versions it has.
+//  * Against the textbook recursion y_k ← a_k y_k + b_k ΔQ, J = s Σ y_k in long double, within the
+//    rounding of the arithmetic: per step each z_k takes at most two roundings (a multiply and an
+//    add), ΔQ one, and a_k, b_k carry one each from their own rounding: under 4 relative roundings of
+//    2⁻⁵³ per step of |y_k|, which a stable recursion (0 < a_k < 1) does not amplify, so under
+//    4n 2⁻⁵³ max_n |y_k| per term after n steps; the sum over the terms adds at most 2·terms + 2
+//    more of Σ_k |y_k|. Bound: (4n + 2 terms + 2) 2⁻⁵³ s Σ_k max_n |y_k|.
+TEST(Convolution, EveryVersionIsItsWrittenOutUpdateBitForBitAndTheRecursionToRounding) {
   const ExponentialSum set = *zielkeWeightingSet("kagawa");
   const int terms = static_cast<int>(set.weights.size());
-  const double step = 1.6e-7, scale = 3.7;
+  const double scale = 3.7;
   const int steps = 200;
   const InstructionSet sets[] = {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512};
   std::vector<int> pointCounts;
   for (int points = 1; points <= 20; ++points) pointCounts.push_back(points);
   pointCounts.push_back(762);
-  for (const int points : pointCounts) {
-    std::mt19937_64 random(points);
-    std::uniform_real_distribution<double> flow(-1e-4, 1e-4);
-    std::vector<std::vector<double>> levels(steps + 1, std::vector<double>(points));
-    for (auto& level : levels) {
-      for (double& q : level) q = flow(random);
+  for (const double step : {1.6e-7, 1e-4}) {
+    // The constructor's coefficients (exact_linear), in double and in long double.
+    std::vector<double> decay(terms), gain(terms);
+    std::vector<long double> exactDecay(terms), exactGain(terms);
+    for (int k = 0; k < terms; ++k) {
+      const double nDt = set.exponents[k] * step;
+      decay[k] = std::exp(-nDt);
+      gain[k] = set.weights[k] * (nDt > 1e-8 ? -std::expm1(-nDt) / nDt : 1.0 - 0.5 * nDt);
+      const long double exactNDt = static_cast<long double>(set.exponents[k]) * step;
+      exactDecay[k] = std::exp(-exactNDt);
+      exactGain[k] = set.weights[k] * -std::expm1(-exactNDt) / exactNDt;
     }
-    // The long-double reference with the constructor's coefficients (exact_linear).
-    std::vector<long double> y(static_cast<std::size_t>(terms) * points, 0.0L), reference(points);
-    std::vector<std::vector<double>> results;
-    long double largest = 0.0L;
-    std::vector<InstructionSet> ran;
-    for (const InstructionSet version : sets) {
-      if (!instructionSetAvailable(version)) continue;
-      ran.push_back(version);
-      ConvolutionFriction friction(set, ConvolutionUpdate::exact_linear, step, points, scale, version);
-      for (int n = 1; n <= steps; ++n) friction.update(levels[n].data(), levels[n - 1].data());
-      results.emplace_back(friction.headLoss(), friction.headLoss() + points);
-    }
-    for (int n = 1; n <= steps; ++n) {
-      for (int j = 0; j < points; ++j) {
-        long double sum = 0.0L, magnitude = 0.0L;
-        for (int k = 0; k < terms; ++k) {
-          const long double nDt = static_cast<long double>(set.exponents[k]) * step;
-          const long double a = std::exp(-nDt), b = set.weights[k] * -std::expm1(-nDt) / nDt;
-          long double& history = y[static_cast<std::size_t>(k) * points + j];
-          history = a * history + b * (static_cast<long double>(levels[n][j]) - levels[n - 1][j]);
-          sum += history;
-          magnitude += std::abs(history);
-        }
-        reference[j] = scale * sum;
-        largest = std::max(largest, scale * magnitude);
+    for (const int points : pointCounts) {
+      SCOPED_TRACE("dtau " + std::to_string(step) + ", " + std::to_string(points) + " points");
+      std::mt19937_64 random(points);
+      std::uniform_real_distribution<double> flow(-1e-4, 1e-4);
+      std::vector<std::vector<double>> levels(steps + 1, std::vector<double>(points));
+      for (auto& level : levels) {
+        for (double& q : level) q = flow(random);
       }
-    }
-    const double bound = static_cast<double>(steps * (2 * terms + 2) * std::ldexp(1.0L, -53) * largest);
-    for (std::size_t v = 0; v < ran.size(); ++v) {
-      double worst = 0.0;
-      for (int j = 0; j < points; ++j) worst = std::max(worst, static_cast<double>(std::abs(results[v][j] - reference[j])));
-      EXPECT_LE(worst, bound) << instructionSetName(ran[v]) << ", " << points << " points";
-      if (fusesMultiplyAdds(ran[v]) && fusesMultiplyAdds(ran.back())) {
-        EXPECT_EQ(std::memcmp(results[v].data(), results.back().data(), points * sizeof(double)), 0)
-            << instructionSetName(ran[v]) << " against " << instructionSetName(ran.back()) << ", " << points << " points";
+      // Written out: [fused] z_k ← a_k z_k + ΔQ, S ← b_k z_k + S, one point at a time.
+      std::vector<double> writtenOut[2];
+      for (const bool fused : {false, true}) {
+        std::vector<double> z(static_cast<std::size_t>(terms) * points, 0.0), loss(points);
+        auto multiplyAdd = [fused](double a, double b, double c) { return fused ? std::fma(a, b, c) : a * b + c; };
+        for (int n = 1; n <= steps; ++n) {
+          for (int j = 0; j < points; ++j) {
+            const double change = levels[n][j] - levels[n - 1][j];
+            double sum = 0.0;
+            for (int k = 0; k < terms; ++k) {
+              double& history = z[static_cast<std::size_t>(k) * points + j];
+              history = multiplyAdd(decay[k], history, change);
+              sum = multiplyAdd(gain[k], history, sum);
+            }
+            loss[j] = sum * scale;
+          }
+        }
+        writtenOut[fused] = loss;
+      }
+      // The textbook recursion in long double.
+      std::vector<long double> y(static_cast<std::size_t>(terms) * points, 0.0L), reference(points);
+      std::vector<long double> largestTerm(terms, 0.0L);
+      for (int n = 1; n <= steps; ++n) {
+        for (int j = 0; j < points; ++j) {
+          long double sum = 0.0L;
+          for (int k = 0; k < terms; ++k) {
+            long double& history = y[static_cast<std::size_t>(k) * points + j];
+            history = exactDecay[k] * history +
+                      exactGain[k] * (static_cast<long double>(levels[n][j]) - levels[n - 1][j]);
+            sum += history;
+            largestTerm[k] = std::max(largestTerm[k], std::abs(history));
+          }
+          reference[j] = scale * sum;
+        }
+      }
+      long double magnitude = 0.0L;
+      for (const long double term : largestTerm) magnitude += term;
+      const double bound =
+          static_cast<double>((4 * steps + 2 * terms + 2) * std::ldexp(1.0L, -53) * scale * magnitude);
+      for (const InstructionSet version : sets) {
+        if (!instructionSetAvailable(version)) continue;
+        ConvolutionFriction friction(set, ConvolutionUpdate::exact_linear, step, points, scale, version);
+        for (int n = 1; n <= steps; ++n) friction.update(levels[n].data(), levels[n - 1].data());
+        const std::vector<double>& expected = writtenOut[fusesMultiplyAdds(version)];
+        EXPECT_EQ(std::memcmp(friction.headLoss(), expected.data(), points * sizeof(double)), 0)
+            << instructionSetName(version) << " against the update written out "
+            << (fusesMultiplyAdds(version) ? "fused" : "unfused");
+        double worst = 0.0;
+        for (int j = 0; j < points; ++j) {
+          worst = std::max(worst, static_cast<double>(std::abs(friction.headLoss()[j] - reference[j])));
+        }
+        EXPECT_LE(worst, bound) << instructionSetName(version);
       }
     }
   }

@@ -18,6 +18,7 @@
 #include <map>
 #include <set>
 #include <thread>
+#include <utility>
 
 #include "surge/results_writer.hpp"
 #include "test_networks.hpp"
@@ -262,22 +263,27 @@ NetworkDefinition gridOf(double duration) {
 
 // results.h5 is created on a thread of its own while the run steps (FileWork::alongside), or on the
 // run's thread before the first step (FileWork::onRunThread, and where no thread can be had;
-// results_writer.cpp). Both ways write the same bytes: the 182-pipe grid on one thread (alongside)
-// and on all hardware threads (before), which the thread count does not change (determinism_test.cpp).
+// results_writer.cpp). Every way writes the same bytes: the 182-pipe grid alongside on one thread,
+// before the run on every hardware thread, and alongside on every hardware thread (the default,
+// where the file's thread shares the cores with the workers); the thread count does not change the
+// results (determinism_test.cpp).
 TEST(StreamedResults, FileCreatedAlongsideTheRunIsTheFileCreatedBeforeIt) {
-  const unsigned hardwareThreads = std::max(1u, std::thread::hardware_concurrency());
-  if (hardwareThreads > gridOf(0.2).pipes.size()) GTEST_SKIP() << "more hardware threads than the grid has pipes";
+  const NetworkDefinition grid = gridOf(0.2);
+  const int allThreads = static_cast<int>(
+      std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), grid.pipes.size()));
   const fs::path directory = scratchDirectory("alongside");
-  std::string bytes[2];
-  for (int run = 0; run < 2; ++run) {
-    Simulation simulation(gridOf(0.2));
-    simulation.setThreads(run == 0 ? 1 : static_cast<int>(hardwareThreads));
-    ASSERT_EQ(simulation.threads(), run == 0 ? 1 : static_cast<int>(hardwareThreads));
-    bytes[run] = streamedFileBytes(simulation, directory / std::to_string(run),
-                                   run == 0 ? FileWork::alongside : FileWork::onRunThread);
+  const std::pair<int, FileWork> runs[] = {
+      {1, FileWork::alongside}, {allThreads, FileWork::onRunThread}, {allThreads, FileWork::alongside}};
+  std::string bytes[3];
+  for (int run = 0; run < 3; ++run) {
+    Simulation simulation(grid);
+    simulation.setThreads(runs[run].first);
+    ASSERT_EQ(simulation.threads(), runs[run].first);
+    bytes[run] = streamedFileBytes(simulation, directory / std::to_string(run), runs[run].second);
   }
   EXPECT_GT(bytes[0].size(), 100000u);
   EXPECT_TRUE(bytes[0] == bytes[1]) << "the file created alongside the run differs from the one created before it";
+  EXPECT_TRUE(bytes[0] == bytes[2]) << "the file created alongside a run on every hardware thread differs";
   fs::remove_all(directory);
 }
 
