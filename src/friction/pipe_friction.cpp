@@ -21,6 +21,21 @@ const char* steadyKindName(SteadyFrictionKind kind) {
 
 }  // namespace
 
+SteadyFrictionKind steadyFrictionKindOf(FrictionModel model) {
+  if (model == FrictionModel::steady) return SteadyFrictionKind::frozen;
+  return hasSteadyPart(model) ? SteadyFrictionKind::quasi : SteadyFrictionKind::none;
+}
+
+QuasiSteadyFriction quasiSteadyFriction(const PipeDefinition& pipe, const FluidDefinition& fluid, double length,
+                                        FrictionTableCache& tables) {
+  const double d = pipe.diameter, nu = fluid.kinematicViscosity, g = fluid.gravity;
+  const double area = std::numbers::pi * d * d / 4.0;
+  const double relativeRoughness = pipe.roughness / d;
+  std::shared_ptr<const FrictionFactorTable>& table = tables[relativeRoughness];
+  if (!table) table = std::make_shared<const FrictionFactorTable>(relativeRoughness);
+  return {length * nu / (2.0 * g * d * d * area), d / (area * nu), table};
+}
+
 PipeFriction buildPipeFriction(const PipeDefinition& pipe, const FrictionDefinition& friction,
                                const FluidDefinition& fluid, const PipeFrictionGrid& grid, double initialFlow,
                                FrictionTableCache& tables) {
@@ -35,15 +50,12 @@ PipeFriction buildPipeFriction(const PipeDefinition& pipe, const FrictionDefinit
 
   // Steady part: frozen λ for `steady`; the local λ for `quasi_steady` and under every unsteady term,
   // whose weighting describes the departure from the quasi-steady shear.
-  if (friction.model == FrictionModel::steady) {
+  result.steady.kind = steadyFrictionKindOf(friction.model);
+  if (result.steady.kind == SteadyFrictionKind::frozen) {
     const SteadyLossCoefficients loss = steadyLossCoefficients(initialFlow, grid.dx, d, pipe.roughness, nu, g);
-    result.steady.kind = SteadyFrictionKind::frozen;
     result.steady.frozen = {loss.quadratic, loss.linear};
-  } else if (hasSteadyPart(friction.model)) {
-    result.steady.kind = SteadyFrictionKind::quasi;
-    std::shared_ptr<const FrictionFactorTable>& table = tables[relativeRoughness];
-    if (!table) table = std::make_shared<const FrictionFactorTable>(relativeRoughness);
-    result.steady.quasi = {grid.dx * nu / (2.0 * g * d * d * area), d / (area * nu), table};
+  } else if (result.steady.kind == SteadyFrictionKind::quasi) {
+    result.steady.quasi = quasiSteadyFriction(pipe, fluid, grid.dx, tables);
   }
   info.steadyPart = steadyKindName(result.steady.kind);
   if (!hasUnsteadyPart(friction.model)) return result;

@@ -29,6 +29,15 @@ struct PipeFriction {
 // Quasi-steady tables shared by the pipes of one simulation with the same relative roughness.
 using FrictionTableCache = std::map<double, std::shared_ptr<const FrictionFactorTable>>;
 
+// How a model's steady part is evaluated: none (frictionless), frozen at the initial flow (`steady`),
+// or quasi-steady λ for `quasi_steady` and under every unsteady model.
+SteadyFrictionKind steadyFrictionKindOf(FrictionModel model);
+
+// The quasi-steady λ of `pipe` as a loss over `length` (a reach for the segments, the whole pipe for
+// the steady state), its λ·Re table taken from or added to `tables`.
+QuasiSteadyFriction quasiSteadyFriction(const PipeDefinition& pipe, const FluidDefinition& fluid, double length,
+                                        FrictionTableCache& tables);
+
 PipeFriction buildPipeFriction(const PipeDefinition& pipe, const FrictionDefinition& friction,
                                const FluidDefinition& fluid, const PipeFrictionGrid& grid, double initialFlow,
                                FrictionTableCache& tables);

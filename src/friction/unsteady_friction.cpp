@@ -15,12 +15,8 @@ namespace surge {
 
 namespace {
 
-// A version the processor lacks would fault at its first instruction: the widest available one no
-// wider than `set` instead.
-InstructionSet widestAvailableUpTo(InstructionSet set) {
-  if (set == InstructionSet::avx512 && !instructionSetAvailable(set)) set = InstructionSet::avx2Fma;
-  return instructionSetAvailable(set) ? set : InstructionSet::baseline;
-}
+// The update's version for `set` (below).
+ConvolutionFriction::UpdateFunction convolutionUpdateFor(InstructionSet set);
 
 }  // namespace
 
@@ -30,7 +26,7 @@ ConvolutionFriction::ConvolutionFriction(const ExponentialSum& weighting, Convol
     : UnsteadyFriction(points),
       name_(weighting.name),
       form_(form),
-      instructionSet_(widestAvailableUpTo(instructionSet)),
+      update_(convolutionUpdateFor(widestAvailableUpTo(instructionSet))),
       terms_(static_cast<int>(weighting.weights.size())),
       points_(points),
       lossPerFlow_(lossPerFlow),
@@ -57,8 +53,8 @@ namespace {
 // multiply-adds, z_k ← a_k z_k + ΔQ and S ← b_k z_k + S, instead of two multiplies and two adds for
 // y_k ← a_k y_k + b_k ΔQ, S ← S + y_k: on the Intel machine the update is bound by its arithmetic and
 // its stores more than by the cache (a 200-reach pipe, all in L1, cost 2.8–3.0 ns per node-step
-// against 3.4–3.5 ns for a 761-reach one; docs/performance.md §Kernels), and the fused form was 12–16 % faster per node-step. S is the same
-// sum, Σ b_k z_k = Σ y_k; only the rounding differs. Every point adds its terms in the order
+// against 3.4–3.5 ns for a 761-reach one; docs/performance.md §Kernels), and the fused form was
+// 12–16 % faster per node-step. S is the same sum, Σ b_k z_k = Σ y_k; only the rounding differs. Every point adds its terms in the order
 // k = 0, 1, … in every version; the fused versions (AVX2 + FMA, AVX-512, and the baseline where the
 // target has a fast FMA) round each multiply-add once and so give the same bits, the unfused x86-64
 // baseline rounds twice (tests/unit/convolution_test.cpp).
@@ -163,10 +159,7 @@ __attribute__((target("avx512f,avx2,fma"))) void convolutionUpdateAvx512(int ter
 }
 #endif
 
-using ConvolutionUpdateFunction = void (*)(int, int, const double*, const double*, const double*, const double*,
-                                           double*, double*, double);
-
-ConvolutionUpdateFunction convolutionUpdateFor(InstructionSet set) {
+ConvolutionFriction::UpdateFunction convolutionUpdateFor(InstructionSet set) {
 #if SURGE_INSTRUCTION_SET_VERSIONS
   if (set == InstructionSet::avx512) return &convolutionUpdateAvx512;
   if (set == InstructionSet::avx2Fma) return &convolutionUpdateAvx2Fma;
@@ -179,8 +172,7 @@ ConvolutionUpdateFunction convolutionUpdateFor(InstructionSet set) {
 }  // namespace
 
 void ConvolutionFriction::update(const double* flowNew, const double* flowOld) {
-  convolutionUpdateFor(instructionSet_)(terms_, points_, decay_.data(), gain_.data(), flowNew, flowOld, state_.data(),
-                                        headLoss_.data(), lossPerFlow_);
+  update_(terms_, points_, decay_.data(), gain_.data(), flowNew, flowOld, state_.data(), headLoss_.data(), lossPerFlow_);
 }
 
 std::string ConvolutionFriction::describe() const {

@@ -37,7 +37,7 @@ class UnsteadyFriction {
 class ConvolutionFriction final : public UnsteadyFriction {
  public:
   // lossPerFlow = Δx · 16 ν / (g d² A): head loss per reach per unit Σ y (y in m³/s). `instructionSet`
-  // picks the update's version, as for the MOC kernel (one not available here runs the baseline).
+  // picks the update's version, as for the MOC kernel (one not available here: the widest below it).
   ConvolutionFriction(const ExponentialSum& weighting, ConvolutionUpdate form, double dimensionlessStep, int points,
                       double lossPerFlow, InstructionSet instructionSet = selectedInstructionSet());
   void update(const double* flowNew, const double* flowOld) override;
@@ -45,10 +45,14 @@ class ConvolutionFriction final : public UnsteadyFriction {
   std::string describe() const override;
   int terms() const { return terms_; }
 
+  // One version of the update (terms, points, a_k, b_k, new flows, old flows, z, loss, scale).
+  using UpdateFunction = void (*)(int, int, const double*, const double*, const double*, const double*, double*,
+                                  double*, double);
+
  private:
   std::string name_;
   ConvolutionUpdate form_;
-  InstructionSet instructionSet_;
+  UpdateFunction update_;  // chosen once, not per step
   int terms_, points_;
   double lossPerFlow_;
   std::vector<double> decay_, gain_;  // a_k, b_k

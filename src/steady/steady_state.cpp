@@ -9,12 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <memory>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
-#include "friction/friction_factor_table.hpp"
+#include "friction/pipe_friction.hpp"
 #include "surge/friction.hpp"
 #include "surge/steady_state.hpp"
 
@@ -26,17 +26,15 @@ namespace {
 // this Q), and for quasi-steady λ and every unsteady model on top of it the λ·Re table the segments
 // look up at every step (FrictionFactorTable, within 2e-6 of Swamee; with Swamee here such a pipe
 // drifted by 2.8e-7 m from its initial state on the seed's rig, tests/verification/
-// shipped_networks_test.cpp). The table's form, h = L ν/(2 g d² A) · λRe(|Q| d/(A ν)) · Q, is the
-// segments' quasi-steady impedance times Q.
+// shipped_networks_test.cpp): the segments' quasi-steady impedance over the whole pipe, times Q.
 struct PipeLoss {
   bool hasFriction = false;
   double diameter = 0.0, roughness = 0.0, viscosity = 0.0, scale = 0.0;  // scale = L / (2 g d A²)
-  std::shared_ptr<const FrictionFactorTable> table{};                    // quasi-steady λ, else null
-  double tableScale = 0.0, reynoldsPerFlow = 0.0;                        // L ν/(2 g d² A); d/(A ν)
+  std::optional<QuasiSteadyFriction> quasi{};                            // quasi-steady λ, else Swamee
 
   double headLoss(double flow) const {
     if (!hasFriction) return 0.0;
-    if (table) return tableScale * table->lambdaTimesReynolds(std::abs(flow) * reynoldsPerFlow) * flow;
+    if (quasi) return quasi->impedance(flow) * flow;
     return scale * frictionFactorTimesFlow(flow, diameter, roughness, viscosity) * flow;
   }
   double derivative(double flow, double flowScale) const {
@@ -118,27 +116,17 @@ class SteadySystem {
       const InlineValvePipes sides = network.inlineValvePipes(node);
       (sides.downstreamEndsAtValve ? pipeEnd : pipeStart)[sides.downstreamPipe] = downstreamPoint_[i];
     }
-    std::map<double, std::shared_ptr<const FrictionFactorTable>> tables;  // by relative roughness
+    FrictionTableCache tables;
     for (std::size_t p = 0; p < network.pipes.size(); ++p) {
       const PipeDefinition& pipe = network.pipes[p];
       const double area = std::numbers::pi * pipe.diameter * pipe.diameter / 4.0;
       Link link;
       link.from = pipeStart[p];
       link.to = pipeEnd[p];
-      const FrictionModel model = network.frictionOf(pipe).model;
-      const double nu = network.fluid.kinematicViscosity, g = network.fluid.gravity, d = pipe.diameter;
-      link.pipe.hasFriction = hasSteadyPart(model);
-      link.pipe.diameter = d;
-      link.pipe.roughness = pipe.roughness;
-      link.pipe.viscosity = nu;
-      link.pipe.scale = pipe.length / (2.0 * g * d * area * area);
-      if (link.pipe.hasFriction && model != FrictionModel::steady) {
-        std::shared_ptr<const FrictionFactorTable>& table = tables[pipe.roughness / d];
-        if (!table) table = std::make_shared<const FrictionFactorTable>(pipe.roughness / d);
-        link.pipe.table = table;
-        link.pipe.tableScale = pipe.length * nu / (2.0 * g * d * d * area);
-        link.pipe.reynoldsPerFlow = d / (area * nu);
-      }
+      const SteadyFrictionKind kind = steadyFrictionKindOf(network.frictionOf(pipe).model);
+      link.pipe = {kind != SteadyFrictionKind::none, pipe.diameter, pipe.roughness, network.fluid.kinematicViscosity,
+                   pipe.length / (2.0 * network.fluid.gravity * pipe.diameter * area * area)};
+      if (kind == SteadyFrictionKind::quasi) link.pipe.quasi = quasiSteadyFriction(pipe, network.fluid, pipe.length, tables);
       link.owner = p;
       links_.push_back(link);
       flowScale_ = std::max(flowScale_, 1e-3 * area);  // 1 mm/s

@@ -20,10 +20,13 @@ bool instructionSetAvailable(InstructionSet set) {
 
 bool fusesMultiplyAdds(InstructionSet set) { return set != InstructionSet::baseline || kBaselineFused; }
 
+InstructionSet widestAvailableUpTo(InstructionSet set) {
+  if (set == InstructionSet::avx512 && !instructionSetAvailable(set)) set = InstructionSet::avx2Fma;
+  return instructionSetAvailable(set) ? set : InstructionSet::baseline;
+}
+
 InstructionSet widestInstructionSet() {
-  static const InstructionSet widest = instructionSetAvailable(InstructionSet::avx512)    ? InstructionSet::avx512
-                                       : instructionSetAvailable(InstructionSet::avx2Fma) ? InstructionSet::avx2Fma
-                                                                                          : InstructionSet::baseline;
+  static const InstructionSet widest = widestAvailableUpTo(InstructionSet::avx512);
   return widest;
 }
 

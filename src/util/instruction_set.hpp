@@ -48,15 +48,18 @@ enum class InstructionSet { baseline, avx2Fma, avx512 };
 const char* instructionSetName(InstructionSet set);
 // Whether `set` was compiled in (x86-64 with GCC or Clang) and this processor has it.
 bool instructionSetAvailable(InstructionSet set);
-// The widest available set.
+// The widest available set no wider than `set` (a version the processor lacks would fault at its
+// first instruction), and the widest of all.
+InstructionSet widestAvailableUpTo(InstructionSet set);
 InstructionSet widestInstructionSet();
 // Whether the version for `set` rounds a·b + c once (std::fma) or twice.
 bool fusesMultiplyAdds(InstructionSet set);
 
 // The version that MOC pipes' interior kernel and every pipe's convolution friction run: the one the
 // environment variable SURGE_MOC_KERNEL names (`baseline`, `avx2` or `avx512`; to check a version's
-// whole-run results on a processor that would pick another), else the widest. A name that is unknown or unavailable here is ignored by this function;
-// instructionSetRequestProblem() says what is wrong with it, and the command line refuses to run.
+// whole-run results on a processor that would pick another), else the widest. A name that is
+// unknown or unavailable here is ignored by this function; instructionSetRequestProblem() says what
+// is wrong with it, and the command line refuses to run.
 InstructionSet selectedInstructionSet();
 // Empty when SURGE_MOC_KERNEL is unset, empty or names an available version; else the message.
 std::string instructionSetRequestProblem();
