@@ -166,6 +166,7 @@ TEST(Convolution, EveryVersionIsItsWrittenOutUpdateBitForBitAndTheRecursionToRou
   std::vector<int> pointCounts;
   for (int points = 1; points <= 20; ++points) pointCounts.push_back(points);
   pointCounts.push_back(762);
+  double largestShareOfBound = 0.0;  // recorded: how far inside the bound the versions stay
   for (const double step : {1.6e-7, 1e-4}) {
     // The constructor's coefficients (exact_linear), in double and in long double.
     std::vector<double> decay(terms), gain(terms);
@@ -238,9 +239,11 @@ TEST(Convolution, EveryVersionIsItsWrittenOutUpdateBitForBitAndTheRecursionToRou
           worst = std::max(worst, static_cast<double>(std::abs(friction.headLoss()[j] - reference[j])));
         }
         EXPECT_LE(worst, bound) << instructionSetName(version);
+        largestShareOfBound = std::max(largestShareOfBound, worst / bound);
       }
     }
   }
+  RecordProperty("largest_error_over_bound", std::to_string(largestShareOfBound));
 }
 
 }  // namespace
