@@ -30,7 +30,8 @@ ConvolutionFriction::ConvolutionFriction(const ExponentialSum& weighting, Convol
       terms_(static_cast<int>(weighting.weights.size())),
       points_(points),
       lossPerFlow_(lossPerFlow),
-      state_(static_cast<std::size_t>(terms_) * points, 0.0) {
+      stride_(roundUpToCacheLines(static_cast<std::size_t>(points))),
+      state_(static_cast<std::size_t>(terms_) * stride_) {
   for (int k = 0; k < terms_; ++k) {
     const double m = weighting.weights[k], nDt = weighting.exponents[k] * dimensionlessStep;
     const double decay = std::exp(-nDt);
@@ -81,10 +82,9 @@ constexpr int kBlock = 8;
 
 // Baseline. Unfused, its blocks of eight multiply and add per lane exactly as the scalar tail does;
 // fused (a target with a fast FMA), every point goes through std::fma.
-void convolutionUpdateBaseline(int terms, int points, const double* __restrict decay, const double* __restrict gain,
+void convolutionUpdateBaseline(int terms, int points, std::size_t stride, const double* __restrict decay, const double* __restrict gain,
                                const double* __restrict flowNew, const double* __restrict flowOld,
                                double* __restrict state, double* __restrict loss, double scale) {
-  const std::size_t stride = static_cast<std::size_t>(points);
   int j = 0;
   if constexpr (!kBaselineFused) {
     for (; j + kBlock <= points; j += kBlock) {
@@ -109,52 +109,82 @@ void convolutionUpdateBaseline(int terms, int points, const double* __restrict d
 }
 
 #if SURGE_INSTRUCTION_SET_VERSIONS
-// Blocks of four (AVX2) or eight (AVX-512) points run through all terms with ΔQ and the running sum in
-// registers, so each term-point costs one load and one store of z_k; the last points alone. Written
-// with intrinsics, twice: one generic body over eight-lane arrays with std::fma per lane, tried for
-// all versions, kept the lanes in memory (5.5 against 3.0 ns per node-step, docs/performance.md).
-__attribute__((target("avx2,fma"))) void convolutionUpdateAvx2Fma(int terms, int points, const double* __restrict decay,
+// Blocks of kVectors × four (AVX2) or × eight (AVX-512) points run through all terms with ΔQ and the
+// running sums in registers, so each term-point costs one load and one store of z_k; then single
+// vectors, then the last points alone. Two vectors a block: each point's sum is a chain of `terms`
+// dependent multiply-adds, and two independent chains per block keep the multiply-add units busy
+// where one left them waiting on the chain's latency (0.96 → 0.84 ns per point with the history in
+// L1; docs/performance.md §Kernels). Every point still adds its terms in order k = 0, 1, …, so the
+// blocking changes no bit. Written with intrinsics, once per instruction set: one generic body over
+// eight-lane arrays with std::fma per lane, tried for all versions, kept the lanes in memory (5.5
+// against 3.0 ns per node-step).
+template <int kVectors>
+[[gnu::always_inline]] __attribute__((target("avx2,fma"))) inline void convolutionBlockAvx2Fma(
+    int j, int terms, std::size_t stride, const double* __restrict decay, const double* __restrict gain,
+    const double* __restrict flowNew, const double* __restrict flowOld, double* __restrict state,
+    double* __restrict loss, double scale) {
+  __m256d change[kVectors], sum[kVectors];
+  for (int v = 0; v < kVectors; ++v) {
+    change[v] = _mm256_sub_pd(_mm256_loadu_pd(flowNew + j + 4 * v), _mm256_loadu_pd(flowOld + j + 4 * v));
+    sum[v] = _mm256_setzero_pd();
+  }
+  for (int k = 0; k < terms; ++k) {
+    double* z = state + k * stride + j;
+    const __m256d a = _mm256_set1_pd(decay[k]), b = _mm256_set1_pd(gain[k]);
+    for (int v = 0; v < kVectors; ++v) {
+      const __m256d history = _mm256_fmadd_pd(a, _mm256_loadu_pd(z + 4 * v), change[v]);
+      _mm256_storeu_pd(z + 4 * v, history);
+      sum[v] = _mm256_fmadd_pd(b, history, sum[v]);
+    }
+  }
+  for (int v = 0; v < kVectors; ++v) _mm256_storeu_pd(loss + j + 4 * v, _mm256_mul_pd(sum[v], _mm256_set1_pd(scale)));
+}
+
+__attribute__((target("avx2,fma"))) void convolutionUpdateAvx2Fma(int terms, int points, std::size_t stride,
+                                                                  const double* __restrict decay,
                                                                   const double* __restrict gain,
                                                                   const double* __restrict flowNew,
                                                                   const double* __restrict flowOld,
                                                                   double* __restrict state, double* __restrict loss,
                                                                   double scale) {
-  const std::size_t stride = static_cast<std::size_t>(points);
   int j = 0;
-  for (; j + 4 <= points; j += 4) {
-    const __m256d change = _mm256_sub_pd(_mm256_loadu_pd(flowNew + j), _mm256_loadu_pd(flowOld + j));
-    __m256d sum = _mm256_setzero_pd();
-    for (int k = 0; k < terms; ++k) {
-      double* z = state + k * stride + j;
-      const __m256d history = _mm256_fmadd_pd(_mm256_set1_pd(decay[k]), _mm256_loadu_pd(z), change);
-      _mm256_storeu_pd(z, history);
-      sum = _mm256_fmadd_pd(_mm256_set1_pd(gain[k]), history, sum);
-    }
-    _mm256_storeu_pd(loss + j, _mm256_mul_pd(sum, _mm256_set1_pd(scale)));
-  }
+  for (; j + 8 <= points; j += 8) convolutionBlockAvx2Fma<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+  for (; j + 4 <= points; j += 4) convolutionBlockAvx2Fma<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
   for (; j < points; ++j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
 }
 
-__attribute__((target("avx512f,avx2,fma"))) void convolutionUpdateAvx512(int terms, int points,
+template <int kVectors>
+[[gnu::always_inline]] __attribute__((target("avx512f,avx2,fma"))) inline void convolutionBlockAvx512(
+    int j, int terms, std::size_t stride, const double* __restrict decay, const double* __restrict gain,
+    const double* __restrict flowNew, const double* __restrict flowOld, double* __restrict state,
+    double* __restrict loss, double scale) {
+  __m512d change[kVectors], sum[kVectors];
+  for (int v = 0; v < kVectors; ++v) {
+    change[v] = _mm512_sub_pd(_mm512_loadu_pd(flowNew + j + 8 * v), _mm512_loadu_pd(flowOld + j + 8 * v));
+    sum[v] = _mm512_setzero_pd();
+  }
+  for (int k = 0; k < terms; ++k) {
+    double* z = state + k * stride + j;
+    const __m512d a = _mm512_set1_pd(decay[k]), b = _mm512_set1_pd(gain[k]);
+    for (int v = 0; v < kVectors; ++v) {
+      const __m512d history = _mm512_fmadd_pd(a, _mm512_loadu_pd(z + 8 * v), change[v]);
+      _mm512_storeu_pd(z + 8 * v, history);
+      sum[v] = _mm512_fmadd_pd(b, history, sum[v]);
+    }
+  }
+  for (int v = 0; v < kVectors; ++v) _mm512_storeu_pd(loss + j + 8 * v, _mm512_mul_pd(sum[v], _mm512_set1_pd(scale)));
+}
+
+__attribute__((target("avx512f,avx2,fma"))) void convolutionUpdateAvx512(int terms, int points, std::size_t stride,
                                                                          const double* __restrict decay,
                                                                          const double* __restrict gain,
                                                                          const double* __restrict flowNew,
                                                                          const double* __restrict flowOld,
                                                                          double* __restrict state,
                                                                          double* __restrict loss, double scale) {
-  const std::size_t stride = static_cast<std::size_t>(points);
   int j = 0;
-  for (; j + 8 <= points; j += 8) {
-    const __m512d change = _mm512_sub_pd(_mm512_loadu_pd(flowNew + j), _mm512_loadu_pd(flowOld + j));
-    __m512d sum = _mm512_setzero_pd();
-    for (int k = 0; k < terms; ++k) {
-      double* z = state + k * stride + j;
-      const __m512d history = _mm512_fmadd_pd(_mm512_set1_pd(decay[k]), _mm512_loadu_pd(z), change);
-      _mm512_storeu_pd(z, history);
-      sum = _mm512_fmadd_pd(_mm512_set1_pd(gain[k]), history, sum);
-    }
-    _mm512_storeu_pd(loss + j, _mm512_mul_pd(sum, _mm512_set1_pd(scale)));
-  }
+  for (; j + 16 <= points; j += 16) convolutionBlockAvx512<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+  for (; j + 8 <= points; j += 8) convolutionBlockAvx512<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
   for (; j < points; ++j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
 }
 #endif
@@ -172,7 +202,7 @@ ConvolutionFriction::UpdateFunction convolutionUpdateFor(InstructionSet set) {
 }  // namespace
 
 void ConvolutionFriction::update(const double* flowNew, const double* flowOld) {
-  update_(terms_, points_, decay_.data(), gain_.data(), flowNew, flowOld, state_.data(), headLoss_.data(), lossPerFlow_);
+  update_(terms_, points_, stride_, decay_.data(), gain_.data(), flowNew, flowOld, state_.data(), headLoss_.data(), lossPerFlow_);
 }
 
 std::string ConvolutionFriction::describe() const {

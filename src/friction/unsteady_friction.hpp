@@ -10,6 +10,7 @@
 
 #include "surge/network_definition.hpp"
 #include "surge/weighting.hpp"
+#include "util/cache_aligned_array.hpp"
 #include "util/instruction_set.hpp"
 
 namespace surge {
@@ -22,7 +23,8 @@ class UnsteadyFriction {
   virtual void update(const double* flowNew, const double* flowOld) = 0;
   // Δx·J_u (m) at each grid point, current level.
   const double* headLoss() const { return headLoss_.data(); }
-  // Doubles of state held besides headLoss (for "only the effects the scene calls for" tests).
+  // Doubles of state held besides headLoss (for "only the effects the scene calls for" tests), padding
+  // included.
   virtual std::size_t stateSize() const = 0;
   virtual std::string describe() const = 0;
 
@@ -33,7 +35,9 @@ class UnsteadyFriction {
 
 // Exponential-sum convolution (Zielke, Vardy–Brown, the seed's two terms): y_k ← a_k y_k + b_k ΔQ per
 // term and grid point, J_u ∝ Σ y_k, kept as z_k = y_k / b_k (z_k ← a_k z_k + ΔQ, Σ y_k = Σ b_k z_k).
-// O(terms) per point per step.
+// O(terms) per point per step. Each term's row starts a 64-byte cache line (its stride is the points
+// rounded up to whole lines), so that the update's vector loads and stores never straddle two lines:
+// 8 % faster on the rig's 761 reaches, 12 % with the history in L1 (docs/performance.md §Kernels).
 class ConvolutionFriction final : public UnsteadyFriction {
  public:
   // lossPerFlow = Δx · 16 ν / (g d² A): head loss per reach per unit Σ y (y in m³/s). `instructionSet`
@@ -45,9 +49,9 @@ class ConvolutionFriction final : public UnsteadyFriction {
   std::string describe() const override;
   int terms() const { return terms_; }
 
-  // One version of the update (terms, points, a_k, b_k, new flows, old flows, z, loss, scale).
-  using UpdateFunction = void (*)(int, int, const double*, const double*, const double*, const double*, double*,
-                                  double*, double);
+  // One version of the update (terms, points, the state's row stride, a_k, b_k, new flows, old flows, z, loss, scale).
+  using UpdateFunction = void (*)(int, int, std::size_t, const double*, const double*, const double*, const double*,
+                                  double*, double*, double);
 
  private:
   std::string name_;
@@ -56,7 +60,8 @@ class ConvolutionFriction final : public UnsteadyFriction {
   int terms_, points_;
   double lossPerFlow_;
   std::vector<double> decay_, gain_;  // a_k, b_k
-  std::vector<double> state_;         // z_k, [term][point]
+  std::size_t stride_;                // doubles from one term's row of state to the next's
+  CacheAlignedArray state_;           // z_k, [term][point], each row from a cache line
 };
 
 // Instantaneous-acceleration model (Brunone, Vítkovský sign-corrected):

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "test_networks.hpp"
+#include "util/cache_aligned_array.hpp"
 
 namespace surge {
 namespace {
@@ -125,11 +126,13 @@ TEST(FrictionOnTheRig, EachPipeHoldsOnlyTheStateItsModelNeeds) {
   EXPECT_EQ(runs.at(FrictionModel::quasi_steady).friction.steadyPart, "quasi_steady");
   EXPECT_TRUE(runs.at(FrictionModel::none).friction.unsteadyPart.empty());
   EXPECT_TRUE(runs.at(FrictionModel::quasi_steady).friction.unsteadyPart.empty());
-  // Convolution: one state per term and grid point, nothing more.
+  // Convolution: one state per term and grid point, nothing more than each term's row padded to whole
+  // 64-byte cache lines (fewer than eight doubles a row; friction/unsteady_friction.hpp).
   for (FrictionModel model : {FrictionModel::zielke, FrictionModel::vardy_brown, FrictionModel::vardy_seed}) {
     const PipeFrictionInfo& info = runs.at(model).friction;
     EXPECT_GT(info.weightingTerms, 0) << frictionName(model);
-    EXPECT_EQ(info.stateDoubles, static_cast<std::size_t>(info.weightingTerms) * points) << frictionName(model);
+    EXPECT_EQ(info.stateDoubles, static_cast<std::size_t>(info.weightingTerms) * roundUpToCacheLines(points))
+        << frictionName(model);
   }
   EXPECT_EQ(runs.at(FrictionModel::zielke).friction.weighting, "surge14");
   EXPECT_EQ(runs.at(FrictionModel::vardy_seed).friction.weightingTerms, 2);
@@ -160,7 +163,7 @@ pipes:
   EXPECT_EQ(simulation.network().frictionOf(simulation.network().pipes[0]).update, ConvolutionUpdate::trikha);
   EXPECT_EQ(simulation.pipeFriction(1).weighting, "vardy_brown_rough");
   EXPECT_EQ(simulation.pipeFriction(1).stateDoubles,
-            static_cast<std::size_t>(simulation.pipeFriction(1).weightingTerms) * 101);
+            static_cast<std::size_t>(simulation.pipeFriction(1).weightingTerms) * roundUpToCacheLines(101));
 }
 
 }  // namespace

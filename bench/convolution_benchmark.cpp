@@ -1,0 +1,60 @@
+// The convolution friction update alone, and the floor its memory traffic sets: why the MOC interior
+// with 10-term convolution friction costs what it does on pipes whose history does not fit in L1
+// (docs/performance.md §Kernels). Per grid point and step.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "friction/unsteady_friction.hpp"
+#include "surge/weighting.hpp"
+#include "util/cache_aligned_array.hpp"
+
+namespace surge {
+namespace {
+
+constexpr double kRigDimensionlessStep = 1.6e-7;  // 4ν Δt / d² on the seed's rig (dx = 0.02 m)
+
+void perPoint(benchmark::State& state, int points) {
+  state.counters["time_per_node_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * points,
+                                                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// ConvolutionFriction::update with Kagawa's 10 terms, as BM_MocConvolution10Terms runs it after the
+// interior kernel: 201 points (16 KB of history, in L1) and the rig's 762 (61 KB, in L2).
+void convolutionUpdate(benchmark::State& state) {
+  const int points = static_cast<int>(state.range(0));
+  ConvolutionFriction friction(*zielkeWeightingSet("kagawa"), ConvolutionUpdate::exact_linear, kRigDimensionlessStep,
+                               points, 1.0);
+  std::vector<double> levels[2] = {std::vector<double>(points), std::vector<double>(points)};
+  for (int j = 0; j < points; ++j) levels[0][j] = 1e-4 * j, levels[1][j] = 0.99e-4 * j;
+  long step = 0;
+  for (auto _ : state) {
+    friction.update(levels[step & 1].data(), levels[(step + 1) & 1].data());
+    ++step;
+    benchmark::DoNotOptimize(friction.headLoss());
+  }
+  perPoint(state, points);
+}
+BENCHMARK(convolutionUpdate)->Name("BM_ConvolutionUpdate10Terms")->Arg(201)->Arg(762)->ArgName("points");
+
+// The floor of that traffic: the same 10 rows of history, in the same layout, each value loaded, one
+// added and stored back, and nothing else (no flows read, no sum, no loss written). What the update
+// cannot beat without touching its history less than once a step.
+__attribute__((target("avx512f"))) void streamHistory(double* __restrict history, std::size_t values) {
+  for (std::size_t i = 0; i < values; ++i) history[i] += 1e-9;
+}
+void historyStream(benchmark::State& state) {
+  const int points = static_cast<int>(state.range(0)), terms = 10;
+  const std::size_t values = terms * roundUpToCacheLines(static_cast<std::size_t>(points));
+  CacheAlignedArray history(values);
+  for (auto _ : state) {
+    streamHistory(history.data(), values);
+    benchmark::DoNotOptimize(history.data());
+    benchmark::ClobberMemory();
+  }
+  perPoint(state, points);
+}
+BENCHMARK(historyStream)->Name("BM_ConvolutionHistoryStream10Terms")->Arg(201)->Arg(762)->ArgName("points");
+
+}  // namespace
+}  // namespace surge
