@@ -52,11 +52,11 @@ namespace {
 // The update, per instruction set (util/instruction_set.hpp chooses, as for the MOC kernel).
 // The state is each term's decayed sum of flow changes, z_k = y_k / b_k, so that a term costs two
 // multiply-adds, z_k ← a_k z_k + ΔQ and S ← b_k z_k + S, instead of two multiplies and two adds for
-// y_k ← a_k y_k + b_k ΔQ, S ← S + y_k: on the Intel machine the update is bound by its arithmetic and
-// its stores more than by the cache (a 200-reach pipe, all in L1, cost 2.8–3.0 ns per node-step
-// against 3.4–3.5 ns for a 761-reach one; docs/performance.md §Kernels), and the fused form was
-// 12–16 % faster per node-step. S is the same sum, Σ b_k z_k = Σ y_k; only the rounding differs. Every point adds its terms in the order
-// k = 0, 1, … in every version; the fused versions (AVX2 + FMA, AVX-512, and the baseline where the
+// y_k ← a_k y_k + b_k ΔQ, S ← S + y_k: 12–16 % faster per node-step on the Intel machine. S is the
+// same sum, Σ b_k z_k = Σ y_k; only the rounding differs. On a pipe whose history does not fit in L1
+// (the rig's 762 points: 61 KB) the update is within a quarter of the time it takes just to stream
+// that history through L2 (bench/convolution_benchmark.cpp; docs/performance.md §Kernels). Every
+// point adds its terms in the order k = 0, 1, … in every version; the fused versions (AVX2 + FMA, AVX-512, and the baseline where the
 // target has a fast FMA) round each multiply-add once and so give the same bits, the unfused x86-64
 // baseline rounds twice (tests/unit/convolution_test.cpp).
 
