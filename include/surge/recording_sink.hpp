@@ -8,8 +8,11 @@
 namespace surge {
 
 // `rows` consecutive samples of every time series, column by column: series s holds its rows at
-// values + s·rowCapacity. rowCapacity is a stride, at least `rows` and possibly more than the rows a
-// block ever holds (the recorder pads its columns to whole cache lines). The series are, in order:
+// values + column(s)·rowCapacity, where column(s) is s, or columns[s] when the block stores one
+// column for several series (the recorder stores each pipe end's head as the column of the node's
+// head that it equals, recorder.hpp). rowCapacity is a stride, at least `rows` and possibly more
+// than the rows a block ever holds (the recorder pads its columns to whole cache lines). Read the
+// series through series(s) and the accessors below, never by offsets. The series are, in order:
 // time (s); the head of every node (m); per pipe flowStart, flowEnd (m³/s), headStart, headEnd (m); per probe head (m), flow (m³/s); per inline
 // valve (Recording::inlineValves) the downstream-side head (m) and the flow through it (m³/s).
 struct SampleBlock {
@@ -17,11 +20,12 @@ struct SampleBlock {
   std::size_t rowCapacity = 0;
   std::size_t nodes = 0, pipes = 0, probes = 0, inlineValves = 0;
   const double* values = nullptr;
+  const std::size_t* columns = nullptr;  // [series] → stored column, or null: series s is column s
 
   enum PipeEnd { flowStart = 0, flowEnd = 1, headStart = 2, headEnd = 3 };
   enum ProbeValue { probeHead = 0, probeFlow = 1 };
   enum InlineValveValue { valveHeadDownstream = 0, valveFlow = 1 };
-  const double* series(std::size_t s) const { return values + s * rowCapacity; }
+  const double* series(std::size_t s) const { return values + (columns ? columns[s] : s) * rowCapacity; }
   const double* time() const { return series(0); }
   const double* nodeHead(std::size_t node) const { return series(1 + node); }
   const double* pipeEnd(std::size_t pipe, PipeEnd which) const { return series(1 + nodes + 4 * pipe + which); }

@@ -199,7 +199,7 @@ StreamedRunOutputs::~StreamedRunOutputs() {
 }
 
 // A block handed on is valid only during the call (recording_sink.hpp): for the file's thread it is
-// copied, its columns packed (rowCapacity = rows), into memory the task owns.
+// copied, its series packed (rowCapacity = rows, a column each), into memory the task owns.
 void StreamedRunOutputs::appendSamples(const SampleBlock& block) {
   reportingOutputErrors(state_->paths, [&] {
     State& state = *state_;
@@ -216,6 +216,7 @@ void StreamedRunOutputs::appendSamples(const SampleBlock& block) {
     SampleBlock copy = block;
     copy.rowCapacity = block.rows;
     copy.values = values.get();
+    copy.columns = nullptr;  // every series packed in its own column
     state.fileThread->submit([&state, copy, values] { state.file->appendSamples(copy); }, doubles * sizeof(double));
   });
 }

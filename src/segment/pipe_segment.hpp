@@ -13,10 +13,13 @@ namespace surge {
 
 // The initial head along a pipe of `reaches` equal reaches: linear between its end heads. It is the
 // discrete steady state of both solvers (each MOC reach loses the same head; the CSPM gradient of a
-// linear field is exact), so a network left alone does not drift.
+// linear field is exact), so a network left alone does not drift. The ends are the nodes' heads
+// exactly (startHead + (endHead − startHead)·n/n may differ from endHead in its last bit), as at
+// every later step: the recorder stores each pipe end's head as its node's (recorder.hpp).
 inline std::vector<double> linearHeadProfile(double startHead, double endHead, int reaches) {
   std::vector<double> heads(reaches + 1);
-  for (int i = 0; i <= reaches; ++i) heads[i] = startHead + (endHead - startHead) * i / reaches;
+  for (int i = 0; i < reaches; ++i) heads[i] = startHead + (endHead - startHead) * i / reaches;
+  heads[reaches] = endHead;
   return heads;
 }
 

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <type_traits>
+#include <unordered_map>
 
 #include "segment/envelope.hpp"
 
@@ -55,6 +56,39 @@ static std::size_t rowsPerBlock(std::size_t bytesPerRowOfOneDataset, std::size_t
 // Rows of a series sampled every `stride` steps over `steps` steps: steps 0, k, 2k, ... and the last.
 static std::size_t plannedRowsOf(long steps, long stride) {
   return static_cast<std::size_t>(steps / stride + 1 + (steps % stride != 0 ? 1 : 0));
+}
+
+// The column of each sample series (Recorder::columnOfSeries_): its own for the time, the node
+// heads, the pipe-end flows, the probes and the inline valves; for a pipe end's head, the head
+// column of the node it meets, or the downstream-head column of the inline valve whose downstream
+// side it is.
+static std::vector<std::size_t> sampleColumns(const NetworkDefinition& network, const Recording& r) {
+  const std::size_t nodes = network.nodes.size(), pipes = network.pipes.size();
+  const std::size_t firstPipe = 1 + nodes, firstProbe = firstPipe + 2 * pipes;
+  std::unordered_map<std::string, std::size_t> nodeColumn;
+  for (std::size_t n = 0; n < nodes; ++n) nodeColumn.emplace(network.nodes[n].name, 1 + n);
+  std::vector<std::size_t> startHead(pipes), endHead(pipes);
+  for (std::size_t p = 0; p < pipes; ++p) {
+    startHead[p] = nodeColumn.at(network.pipes[p].startNode);
+    endHead[p] = nodeColumn.at(network.pipes[p].endNode);
+  }
+  const std::size_t firstValve = firstProbe + 2 * r.probes.size();
+  for (std::size_t k = 0; k < r.inlineValves.size(); ++k) {
+    const Recording::InlineValve& valve = r.inlineValves[k];
+    const std::size_t downstream = firstValve + 2 * k + SampleBlock::valveHeadDownstream;
+    (valve.downstreamEndsAtValve ? endHead : startHead)[valve.downstreamPipe] = downstream;
+  }
+  std::vector<std::size_t> columns(SampleBlock::seriesCount(nodes, pipes, r.probes.size(), r.inlineValves.size()));
+  for (std::size_t s = 0; s < firstPipe; ++s) columns[s] = s;
+  for (std::size_t p = 0; p < pipes; ++p) {
+    std::size_t* pipe = columns.data() + firstPipe + 4 * p;
+    pipe[SampleBlock::flowStart] = firstPipe + 2 * p;
+    pipe[SampleBlock::flowEnd] = firstPipe + 2 * p + 1;
+    pipe[SampleBlock::headStart] = startHead[p];
+    pipe[SampleBlock::headEnd] = endHead[p];
+  }
+  for (std::size_t s = firstPipe + 4 * pipes; s < columns.size(); ++s) columns[s] = s - 2 * pipes;
+  return columns;
 }
 
 Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
@@ -117,13 +151,17 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
     r.inlineValves.push_back(std::move(valve));
   }
   seriesCount_ = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), r.probes.size(), r.inlineValves.size());
+  columnCount_ = seriesCount_ - 2 * network.pipes.size();
+  columnOfSeries_ = sampleColumns(network, r);
   r.plannedSamples = plannedRowsOf(plan.steps, r.sampleStride);
+  // Rows per block as if every series had its column: the same blocks, so the same writes, as
+  // before the heads shared their nodes' columns; the block is that much smaller.
   r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), seriesCount_ * sizeof(double), r.plannedSamples);
   columnStride_ = (r.sampleRowsPerBlock + kStagedRows - 1) / kStagedRows * kStagedRows;
-  sampleStorage_.assign(seriesCount_ * columnStride_ + kDoublesPerLine, 0.0);  // room to start on a line boundary
+  sampleStorage_.assign(columnCount_ * columnStride_ + kDoublesPerLine, 0.0);  // room to start on a line boundary
   samples_ = firstLineOf(sampleStorage_);
-  streamsColumns_ = kStreamsColumns && seriesCount_ * columnStride_ * sizeof(double) >= kSmallestStreamedBlockBytes;
-  stage_.assign(kStagedRows * seriesCount_, 0.0);
+  streamsColumns_ = kStreamsColumns && columnCount_ * columnStride_ * sizeof(double) >= kSmallestStreamedBlockBytes;
+  stage_.assign(kStagedRows * columnCount_, 0.0);
   std::size_t widestProfile = 0, profilePoints = 0;
   for (const Recording::Profile& profile : r.profiles) {
     widestProfile = std::max(widestProfile, profile.position.size());
@@ -213,10 +251,10 @@ double flowOf(const Recording::InlineValve& valve, const std::vector<std::unique
   return valve.upstreamEndsAtValve ? upstream.endFlow() : -upstream.startFlow();
 }
 
-// Series [begin, end) of a whole staged group (kStagedRows rows, [row][series] in `stage`) into
+// Columns [begin, end) of a whole staged group (kStagedRows rows, [row][column] in `stage`) into
 // their columns, one aligned 64-byte line each from `firstRowOfColumns` (column s at s · stride),
 // with non-temporal stores (recorder.hpp). The caller fences (fenceStreamedRows).
-void streamStagedGroup(const double* stage, std::size_t seriesCount, std::size_t begin, std::size_t end,
+void streamStagedGroup(const double* stage, std::size_t columnCount, std::size_t begin, std::size_t end,
                        double* firstRowOfColumns, std::size_t stride) {
   constexpr std::size_t rows = Recorder::stagedRowsPerGroup();
   static_assert(rows % 8 == 0, "a group of a series is whole 64-byte lines");
@@ -225,10 +263,10 @@ void streamStagedGroup(const double* stage, std::size_t seriesCount, std::size_t
     double* line = firstRowOfColumns + s * stride;
 #if defined(__SSE2__)
     for (std::size_t row = 0; row < rows; row += 2) {
-      _mm_stream_pd(line + row, _mm_set_pd(staged[(row + 1) * seriesCount], staged[row * seriesCount]));
+      _mm_stream_pd(line + row, _mm_set_pd(staged[(row + 1) * columnCount], staged[row * columnCount]));
     }
 #else
-    for (std::size_t row = 0; row < rows; ++row) line[row] = staged[row * seriesCount];
+    for (std::size_t row = 0; row < rows; ++row) line[row] = staged[row * columnCount];
 #endif
   }
 }
@@ -295,17 +333,15 @@ void Recorder::recordPipes(long step, double time, const std::vector<std::unique
     }
   }
   if (!samplesNow(step)) return;
-  const std::size_t first = 1 + r.nodeHead.size() + 4 * static_cast<std::size_t>(begin);  // pipe `begin`'s first series
+  // The end flows; the end heads are the nodes' (columnOfSeries_).
+  const std::size_t first = firstPipeColumn() + 2 * static_cast<std::size_t>(begin);  // pipe `begin`'s first column
   double* row = stagedRow() + first;
-  for (int p = begin; p < end; ++p, row += 4) {
-    const std::vector<double>& heads = segments[p]->heads();  // one virtual call each, not four
-    const std::vector<double>& flows = segments[p]->flows();
-    row[SampleBlock::flowStart] = flows.front();
-    row[SampleBlock::flowEnd] = flows.back();
-    row[SampleBlock::headStart] = heads.front();
-    row[SampleBlock::headEnd] = heads.back();
+  for (int p = begin; p < end; ++p, row += 2) {
+    const std::vector<double>& flows = segments[p]->flows();  // one virtual call, not two
+    row[0] = flows.front();
+    row[1] = flows.back();
   }
-  if (completesStagedRows()) moveStagedRows(first, first + 4 * static_cast<std::size_t>(end - begin));
+  if (completesStagedRows()) moveStagedRows(first, first + 2 * static_cast<std::size_t>(end - begin));
 }
 
 void Recorder::finishStep(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments) {
@@ -318,7 +354,7 @@ void Recorder::finishStep(long step, double time, const std::vector<std::unique_
   if (!samplesNow(step)) return;
   double* staged = stagedRow();
   staged[0] = time;
-  const std::size_t first = 1 + r.nodeHead.size() + 4 * r.pipeEnds.size();  // the probes' first series
+  const std::size_t first = firstProbeColumn();
   double* row = staged + first;
   for (const Recording::Probe& probe : r.probes) {
     row[SampleBlock::probeHead] = segments[probe.pipe]->heads()[probe.point];
@@ -332,7 +368,7 @@ void Recorder::finishStep(long step, double time, const std::vector<std::unique_
   }
   if (completesStagedRows()) {
     moveStagedRows(0, 1);
-    moveStagedRows(first, seriesCount_);
+    moveStagedRows(first, columnCount_);
     if (streamsColumns_) fenceStreamedRows();
     stagedFrom_ = sampleRows_ + 1;
   }
@@ -346,18 +382,18 @@ void Recorder::moveStagedRows(std::size_t begin, std::size_t end) {
 
 void Recorder::moveStagedRows(std::size_t begin, std::size_t end, std::size_t firstRow, std::size_t endRow) {
   if (streamsColumns_ && firstRow % kStagedRows == 0 && endRow == firstRow + kStagedRows) {
-    streamStagedGroup(stage_.data(), seriesCount_, begin, end, samples_ + firstRow, columnStride_);
+    streamStagedGroup(stage_.data(), columnCount_, begin, end, samples_ + firstRow, columnStride_);
     return;
   }
   for (std::size_t s = begin; s < end; ++s) {
     double* column = samples_ + s * columnStride_;
-    for (std::size_t row = firstRow; row < endRow; ++row) column[row] = stage_[(row % kStagedRows) * seriesCount_ + s];
+    for (std::size_t row = firstRow; row < endRow; ++row) column[row] = stage_[(row % kStagedRows) * columnCount_ + s];
   }
 }
 
 void Recorder::moveUnfinishedStagedRows() {
   // The rows of a group that a flush or the end of a block cut short.
-  if (stagedFrom_ < sampleRows_) moveStagedRows(0, seriesCount_, stagedFrom_, sampleRows_);
+  if (stagedFrom_ < sampleRows_) moveStagedRows(0, columnCount_, stagedFrom_, sampleRows_);
   stagedFrom_ = sampleRows_;
 }
 
@@ -366,7 +402,7 @@ void Recorder::flushSamples() {
   moveUnfinishedStagedRows();
   const Recording& r = recording_;
   sink_->appendSamples({sampleRows_, columnStride_, r.nodeHead.size(), r.pipeEnds.size(), r.probes.size(),
-                        r.inlineValves.size(), samples_});
+                        r.inlineValves.size(), samples_, columnOfSeries_.data()});
   sampleRows_ = 0;
   stagedFrom_ = 0;
   handedOn_ = true;

@@ -76,19 +76,31 @@ class Recorder {
   RecordingSink* sink_ = &memory_;
   bool handedOn_ = false;  // a block already went to the sink
   long lastStep_ = 0;
-  std::size_t seriesCount_ = 0;
-  // The block: [series][columnStride_], SampleBlock's layout (rowCapacity = columnStride_), from
-  // samples_, the first 64-byte boundary in sampleStorage_ (set once; the storage never grows).
+  // The sample series (SampleBlock's order) and the columns stored for them. Every node solve sets
+  // the heads of the pipe ends that meet at a node to the node's head, and every segment takes them
+  // as its end heads (linearHeadProfile makes it so at t = 0 too), so each pipe end's head series is
+  // its node's head column, or for the downstream side of an inline valve that valve's own
+  // downstream-head column: stored once, the row of a step is 1 + nodes + 2·pipes + … values, not
+  // 1 + nodes + 4·pipes + … (26 000 against 46 000 on the 10 226-pipe grid, whose every-step
+  // recording is bound by the bytes it moves; docs/performance.md §Output). Columns: time, the node
+  // heads, each pipe's flowStart and flowEnd, then the probes and inline valves as in SampleBlock.
+  // Tested bit for bit against the segments' own end heads at every step
+  // (Recording.PipeEndHeadsAreTheirNodesHeadsAtEveryStep).
+  std::size_t seriesCount_ = 0, columnCount_ = 0;
+  std::vector<std::size_t> columnOfSeries_;  // [series] → column
+  // The block: [column][columnStride_], SampleBlock's layout (rowCapacity = columnStride_, columns =
+  // columnOfSeries_), from samples_, the first 64-byte boundary in sampleStorage_ (set once; the
+  // storage never grows).
   std::vector<double> sampleStorage_;
   double* samples_ = nullptr;
   // Doubles from one series' column to the next: the rows of a block rounded up to whole 64-byte
   // lines, so that each group of kStagedRows rows of a series is one aligned line.
   std::size_t columnStride_ = 0;
   std::size_t sampleRows_ = 0;
-  // A sample row is written whole into stage_, [row % kStagedRows][series], and every kStagedRows
-  // rows each series' values move into its column of samples_ together: a row written straight
-  // into the columns touched one cache line per series, 46 000 a step on a 10 000-pipe network.
-  // Each part of a step moves the series it wrote (recordNodes, recordPipes, finishStep), so the
+  // A sample row is written whole into stage_, [row % kStagedRows][column], and every kStagedRows
+  // rows each column's values move into its column of samples_ together: a row written straight
+  // into the columns touched one cache line per column, 26 000 a step on a 10 000-pipe network.
+  // Each part of a step moves the columns it wrote (recordNodes, recordPipes, finishStep), so the
   // threaded stepping moves them in parallel; a flush first moves the rows of a group it cuts short.
   //
   // When the block is far larger than any cache (streamsColumns_), a whole group is written to each
@@ -101,9 +113,11 @@ class Recorder {
   bool streamsColumns_ = false;
   std::vector<double> stage_;
   std::size_t stagedFrom_ = 0;  // rows of the block before this one are in samples_ already
-  double* stagedRow() { return stage_.data() + (sampleRows_ % kStagedRows) * seriesCount_; }
+  double* stagedRow() { return stage_.data() + (sampleRows_ % kStagedRows) * columnCount_; }
+  std::size_t firstPipeColumn() const { return 1 + recording_.nodeHead.size(); }
+  std::size_t firstProbeColumn() const { return firstPipeColumn() + 2 * recording_.pipeEnds.size(); }
   bool completesStagedRows() const { return sampleRows_ % kStagedRows == kStagedRows - 1; }
-  void moveStagedRows(std::size_t begin, std::size_t end);  // series [begin, end) of the group this row completes
+  void moveStagedRows(std::size_t begin, std::size_t end);  // columns [begin, end) of the group this row completes
   void moveStagedRows(std::size_t begin, std::size_t end, std::size_t firstRow, std::size_t endRow);
   void moveUnfinishedStagedRows();
   bool finished_ = false;  // the last step has been recorded

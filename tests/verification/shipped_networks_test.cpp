@@ -2,7 +2,10 @@
 // balanced mass, and, with every maneuver removed, holds its steady state on both solvers (physics.md §8: no drift).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "test_networks.hpp"
@@ -59,6 +62,51 @@ TEST_P(ShippedNetwork, HoldsItsSteadyStateOnBothSolvers) {
     std::ostringstream text;
     text << std::scientific << drift;
     RecordProperty(std::string(solverName(solver)) + "_drift_m", text.str());
+  }
+}
+
+// The recorder stores each pipe end's head series as its node's head column (recorder.hpp), which
+// holds only while every segment's end heads are, bit for bit, the heads of the nodes they meet:
+// at t = 0 and after every step, on both solvers, for every kind of node; the downstream side of an
+// inline valve has its own series and is skipped. With the maneuvers as shipped, 400 steps or the
+// whole run.
+TEST_P(ShippedNetwork, PipeEndHeadsAreTheirNodesHeadsAtEveryStep) {
+  const NetworkDefinition shipped = loadNetworkFile(GetParam());
+  for (SolverKind solver : {SolverKind::moc, SolverKind::sph}) {
+    NetworkDefinition network = shipped;
+    RunOverrides overrides;
+    overrides.solver = solver;
+    applyOverrides(network, overrides);
+    Simulation simulation(std::move(network));
+    const NetworkDefinition& definition = simulation.network();
+    // Per pipe: the node index of each end, or −1 for an inline valve's downstream side.
+    std::vector<std::array<int, 2>> nodeOfEnd;
+    for (const PipeDefinition& pipe : definition.pipes) {
+      nodeOfEnd.push_back({simulation.nodeIndex(pipe.startNode), simulation.nodeIndex(pipe.endNode)});
+    }
+    int checkedEnds = 0;
+    for (const NodeDefinition& node : definition.nodes) {
+      if (node.kind != NodeKind::inline_valve) continue;
+      const InlineValvePipes sides = definition.inlineValvePipes(node);
+      nodeOfEnd[sides.downstreamPipe][sides.downstreamEndsAtValve ? 1 : 0] = -1;
+    }
+    const long steps = std::min<long>(400, simulation.plan().steps);
+    for (long n = 0; n <= steps; ++n) {
+      if (n > 0) simulation.step();
+      for (std::size_t p = 0; p < nodeOfEnd.size(); ++p) {
+        const std::vector<double>& heads = simulation.pipeHeads(static_cast<int>(p));
+        for (const int side : {0, 1}) {
+          const int node = nodeOfEnd[p][side];
+          if (node < 0) continue;
+          const double end = side == 0 ? heads.front() : heads.back();
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(end), std::bit_cast<std::uint64_t>(simulation.nodeHead(node)))
+              << solverName(solver) << ", pipe " << definition.pipes[p].name << (side ? " end" : " start")
+              << ", step " << n << ": " << end << " against the node's " << simulation.nodeHead(node);
+          ++checkedEnds;
+        }
+      }
+    }
+    EXPECT_GT(checkedEnds, 0);
   }
 }
 
