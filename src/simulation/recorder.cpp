@@ -440,11 +440,18 @@ void Recorder::takeBackFromMemory() {
   if (samples + sampleRows_ > capacity || profileRows + profileRows_ > r.profileRowsPerBlock) {
     throw std::logic_error("Recorder::streamTo: more rows were recorded than one block holds");
   }
+  // Each column once: the series that share one (a pipe end's head and its node's) hold the same
+  // values in memory, since memory got them from that column.
   const std::vector<std::vector<double>*> series = seriesInBlockOrder(r);
+  std::vector<char> columnDone(columnCount_, 0);
   for (std::size_t s = 0; s < series.size(); ++s) {
-    double* column = samples_ + s * stride;
-    std::copy_backward(column, column + sampleRows_, column + samples + sampleRows_);
-    std::copy(series[s]->begin(), series[s]->end(), column);
+    const std::size_t c = columnOfSeries_[s];
+    if (!columnDone[c]) {
+      columnDone[c] = 1;
+      double* column = samples_ + c * stride;
+      std::copy_backward(column, column + sampleRows_, column + samples + sampleRows_);
+      std::copy(series[s]->begin(), series[s]->end(), column);
+    }
     series[s]->clear();
   }
   sampleRows_ += samples;

@@ -177,11 +177,19 @@ class CountingSink final : public RecordingSink {
  public:
   std::size_t sampleRows = 0, largestSampleBlock = 0, blocks = 0;
   std::vector<double> lastTimes, times, secondNodeHeads;  // every block's times and node 1's heads
+  std::vector<double> firstPipeEnds[4];  // pipe 0's series, in SampleBlock::PipeEnd order
+  std::vector<double> firstProbe[2];     // probe 0's head and flow
   std::map<std::size_t, std::size_t> profileRows;
   void appendSamples(const SampleBlock& block) override {
     sampleRows += block.rows;
     times.insert(times.end(), block.time(), block.time() + block.rows);
     if (block.nodes > 1) secondNodeHeads.insert(secondNodeHeads.end(), block.nodeHead(1), block.nodeHead(1) + block.rows);
+    for (const SampleBlock::PipeEnd end : {SampleBlock::flowStart, SampleBlock::flowEnd, SampleBlock::headStart, SampleBlock::headEnd}) {
+      if (block.pipes > 0) firstPipeEnds[end].insert(firstPipeEnds[end].end(), block.pipeEnd(0, end), block.pipeEnd(0, end) + block.rows);
+    }
+    for (const SampleBlock::ProbeValue value : {SampleBlock::probeHead, SampleBlock::probeFlow}) {
+      if (block.probes > 0) firstProbe[value].insert(firstProbe[value].end(), block.probe(0, value), block.probe(0, value) + block.rows);
+    }
     largestSampleBlock = std::max(largestSampleBlock, block.rows);
     ++blocks;
     lastTimes.assign(block.time(), block.time() + block.rows);
@@ -482,6 +490,16 @@ TEST(StreamedResults, RowsReadBeforeStreamingAreStreamedInOrder) {
   EXPECT_EQ(sink.times, inMemory.recording().time);
   ASSERT_EQ(inMemory.nodeIndex("valve"), 1);
   EXPECT_EQ(sink.secondNodeHeads, inMemory.recording().nodeHead[1]);
+  // The pipe's end series too: its heads are stored as its nodes' (recorder.hpp), its flows alone.
+  const Recording::PipeEnds& ends = inMemory.recording().pipeEnds[0];
+  EXPECT_EQ(sink.firstPipeEnds[SampleBlock::flowStart], ends.flowStart);
+  EXPECT_EQ(sink.firstPipeEnds[SampleBlock::flowEnd], ends.flowEnd);
+  EXPECT_EQ(sink.firstPipeEnds[SampleBlock::headStart], ends.headStart);
+  EXPECT_EQ(sink.firstPipeEnds[SampleBlock::headEnd], ends.headEnd);
+  EXPECT_EQ(ends.headEnd, inMemory.recording().nodeHead[1]);
+  ASSERT_EQ(inMemory.recording().probes.size(), 1u);
+  EXPECT_EQ(sink.firstProbe[SampleBlock::probeHead], inMemory.recording().probes[0].head);
+  EXPECT_EQ(sink.firstProbe[SampleBlock::probeFlow], inMemory.recording().probes[0].flow);
 }
 
 // An envelope is the extreme over every step, not over the samples: against the full history of the
