@@ -28,7 +28,10 @@ inline EndRelationSums sumEndRelations(const int* ends, int firstEnd, int endCou
   }
   return sums;
 }
-// Every end of a node at `head`, with the inflow its relation gives there.
+// Every end of a node at `head`, with the inflow its relation gives there. Every node solve leaves
+// each of its ends at the head it returns for the node (an inline valve: its upstream side), and the
+// recorder stores each pipe end's head series as its node's head for that reason (recorder.hpp); a
+// node with a loss between its ends would need its ends' heads recorded apart.
 inline void setEndStates(double head, const int* ends, int firstEnd, int endCount, const EndRelation* relations,
                          EndState* states) {
   for (int k = 0; k < endCount; ++k) {

@@ -85,7 +85,7 @@ class Recorder {
   // recording is bound by the bytes it moves; docs/performance.md §Output). Columns: time, the node
   // heads, each pipe's flowStart and flowEnd, then the probes and inline valves as in SampleBlock.
   // Tested bit for bit against the segments' own end heads at every step
-  // (Recording.PipeEndHeadsAreTheirNodesHeadsAtEveryStep).
+  // (ShippedNetwork.PipeEndHeadsAreTheirNodesHeadsAtEveryStep, tests/verification/shipped_networks_test.cpp).
   std::size_t seriesCount_ = 0, columnCount_ = 0;
   std::vector<std::size_t> columnOfSeries_;  // [series] → column
   // The block: [column][columnStride_], SampleBlock's layout (rowCapacity = columnStride_, columns =
