@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "segment/envelope.hpp"
+#include "util/cache_aligned_array.hpp"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -26,7 +27,6 @@ static long strideFor(std::optional<double> interval, double dt) {
 // large HDF5 writes per run instead of one per step), at most kMaxRowsPerBlock, and small enough
 // that all buffers of one kind together stay within kBufferBudgetBytes on a large network.
 constexpr std::size_t kMaxRowsPerBlock = 1024;
-constexpr std::size_t kDoublesPerLine = 8;  // a 64-byte cache line
 constexpr std::size_t kTargetDatasetBlockBytes = std::size_t{1} << 20;
 // 256 MiB: every block costs one write per dataset (about 30 µs each in HDF5 however few its rows),
 // and a large network has one dataset per node and pipe end (46 000 for 10 226 pipes), so a budget
@@ -40,10 +40,10 @@ constexpr bool kStreamsColumns = true;
 constexpr bool kStreamsColumns = false;  // no portable non-temporal store: ordinary stores
 #endif
 
-// The first element of `storage` on a 64-byte boundary (storage has kDoublesPerLine spare doubles).
+// The first element of `storage` on a 64-byte boundary (storage has kDoublesPerCacheLine spare doubles).
 static double* firstLineOf(std::vector<double>& storage) {
   const auto address = reinterpret_cast<std::uintptr_t>(storage.data());
-  const std::uintptr_t line = kDoublesPerLine * sizeof(double);
+  const std::uintptr_t line = kCacheLineBytes;
   return storage.data() + ((line - address % line) % line) / sizeof(double);
 }
 
@@ -158,7 +158,7 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
   // before the heads shared their nodes' columns; the block is that much smaller.
   r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), seriesCount_ * sizeof(double), r.plannedSamples);
   columnStride_ = (r.sampleRowsPerBlock + kStagedRows - 1) / kStagedRows * kStagedRows;
-  sampleStorage_.assign(columnCount_ * columnStride_ + kDoublesPerLine, 0.0);  // room to start on a line boundary
+  sampleStorage_.assign(columnCount_ * columnStride_ + kDoublesPerCacheLine, 0.0);  // room to start on a line boundary
   samples_ = firstLineOf(sampleStorage_);
   streamsColumns_ = kStreamsColumns && columnCount_ * columnStride_ * sizeof(double) >= kSmallestStreamedBlockBytes;
   stage_.assign(kStagedRows * columnCount_, 0.0);
@@ -186,12 +186,12 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
   indexByPipe(r.envelopes, envelopeStart_, envelopeOfPipe_);
   std::size_t envelopeDoubles = 0;
   for (const Recording::Envelope& envelope : r.envelopes) {
-    const std::size_t padded = (envelope.position.size() + kDoublesPerLine - 1) / kDoublesPerLine * kDoublesPerLine;
+    const std::size_t padded = roundUpToCacheLines(envelope.position.size());
     envelopeOffset_.push_back(envelopeDoubles);
     envelopePadded_.push_back(padded);
     envelopeDoubles += 2 * padded;
   }
-  envelopeStorage_.assign(envelopeDoubles + kDoublesPerLine, 0.0);  // room to start on a line boundary
+  envelopeStorage_.assign(envelopeDoubles + kDoublesPerCacheLine, 0.0);  // room to start on a line boundary
   envelopeInSegment_.assign(r.envelopes.size(), 0);
   for (std::size_t k = 0; k < r.envelopes.size(); ++k) {
     double* highest = envelopeBase() + envelopeOffset_[k];
