@@ -71,6 +71,7 @@ add_library(surge
   src/segment/moc_segment.cpp
   src/segment/moc_interpolating_segment.cpp
   src/segment/sph_kernel.cpp
+  src/segment/sph_momentum_interior.cpp
   src/segment/sph_segment.cpp
   src/segment/sph_settings.cpp
   src/simulation/simulation.cpp

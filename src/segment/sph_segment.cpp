@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "segment/sph_momentum_interior.hpp"
 #include "util/vector_clones.hpp"
 
 namespace surge {
@@ -67,6 +68,11 @@ SphSegment::SphSegment(const SphSegmentParameters& parameters, std::unique_ptr<U
     stageFlow_ = stage2Flow_ = flow_;
   }
   if (p.steadyFriction.kind == SteadyFrictionKind::quasi) stageImpedance_.assign(n + 1, 0.0);
+  // The interior momentum loop of each kind of stage, chosen once (segment/sph_momentum_interior.hpp).
+  const bool unsteady = unsteadyFriction_ != nullptr, quadratic = p.settings.beta != 0.0;
+  const bool explicitAvx512 = sphExplicitAvx512Available();
+  plainInterior_ = sphMomentumInterior(p.steadyFriction.kind, unsteady, true, quadratic, explicitAvx512);
+  blendedInterior_ = sphMomentumInterior(p.steadyFriction.kind, unsteady, false, quadratic, explicitAvx512);
 }
 
 // Ends (docs/sph.md §Ends): the characteristic arriving at an end particle at the new level starts
@@ -93,22 +99,6 @@ EndRelation SphSegment::endRelation() const {
   const double friction = parameters_.steadyFriction.visit([q](const auto& steady) { return steady.impedance(q); });
   return {H + B * q - cr * loss, B + cr * friction};
 }
-
-namespace {
-
-// Monaghan viscosity (seed eqs. 15–16) between particle l and particle r = l + k on its right, per
-// unit Δt, as a flow rate: the pair is "approaching" (U_lr x_lr < 0) when Q_l > Q_r, and then
-//   Δt·A·Π-term = v_k (α c δ + β h δ²/(kΔx A)) Δt,  δ = Q_l − Q_r,  v_k = V|∂W/∂x|/(kΔx);
-// l loses it and r gains it (antisymmetric: momentum conserved). Otherwise 0.
-// max(x, 0) in the select form the vector max instruction implements.
-inline double positivePart(double x) { return x > 0.0 ? x : 0.0; }
-
-inline double pairViscousFlux(double left, double right, double linear, double quadratic) {
-  const double approach = positivePart(left - right);
-  return approach * (linear + quadratic * approach);
-}
-
-}  // namespace
 
 // kHalfWidth > 0: K fixed at compile time; kBoundary: neighbours may fall outside 0..N (the K − 1
 // particles next to each end), so each is checked; the interior never checks.
@@ -151,51 +141,14 @@ SURGE_HOT_LOOP static void momentumKernel(const Steady& steady, int first, int l
     }
     double viscous = 0.0;
     for (int k = 1; k <= K; ++k) {
-      if (!kBoundary || i - k >= 0) viscous += pairViscousFlux(Q[i - k], Q[i], linear[k], quadratic[k]);
-      if (!kBoundary || i + k <= reaches) viscous -= pairViscousFlux(Q[i], Q[i + k], linear[k], quadratic[k]);
+      if (!kBoundary || i - k >= 0) viscous += sphPairViscousFlux(Q[i - k], Q[i], linear[k], quadratic[k]);
+      if (!kBoundary || i + k <= reaches) viscous -= sphPairViscousFlux(Q[i], Q[i + k], linear[k], quadratic[k]);
     }
     double explicitFlow = Q[i] - momentumRate * gradient + viscous;
     if constexpr (kUnsteady) explicitFlow -= unsteadyRate * J[i];
     double next = explicitFlow;
     if constexpr (!std::is_same_v<Steady, NoSteadyFriction>) next /= 1.0 + frictionFactor * impedanceAt(steady, Q, i);
     out[i] = a * base[i] + b * next;
-  }
-}
-
-// The interior of the default stencil (K = 2), the loop that carries almost all the work. The CSPM
-// interior gradient row is antisymmetric (w_{−k} = −w_k, centre weight Σ of the others, zero in exact
-// arithmetic), so Σ_m w_m f_{i−K+m} = w_1 (f_{i+1} − f_{i−1}) + w_2 (f_{i+2} − f_{i−2}): two products,
-// not five. kPlain: the stage is the whole step (a = 0, b = 1: forward and symplectic Euler), so the
-// blend with the base level is skipped; kQuadratic: β ≠ 0, else the pair flux is linear in the
-// approach speed. Each variant is one compiled loop, selected once per stage.
-template <class Steady, bool kUnsteady, bool kPlain, bool kQuadratic>
-SURGE_HOT_LOOP static void momentumInterior(const Steady& steady, int first, int last, double w1, double w2,
-                                            double linear1, double linear2, double quadratic1, double quadratic2,
-                                            double momentumRate, double unsteadyRate, double frictionFactor,
-                                            const double* J, const double* __restrict H, const double* __restrict Q,
-                                            const double* __restrict base, double a, double b, double* __restrict out) {
-  for (int i = first; i <= last; ++i) {
-    const double gradient = w1 * (H[i + 1] - H[i - 1]) + w2 * (H[i + 2] - H[i - 2]);
-    // The pairs (i−k, i) flow in, (i, i+k) flow out.
-    double viscous;
-    if constexpr (kQuadratic) {
-      viscous = (pairViscousFlux(Q[i - 1], Q[i], linear1, quadratic1) - pairViscousFlux(Q[i], Q[i + 1], linear1, quadratic1)) +
-                (pairViscousFlux(Q[i - 2], Q[i], linear2, quadratic2) - pairViscousFlux(Q[i], Q[i + 2], linear2, quadratic2));
-    } else {
-      // Approach speeds Q_left − Q_right when positive; β = 0, so the flux is linear in them.
-      const double inLeft1 = positivePart(Q[i - 1] - Q[i]), outRight1 = positivePart(Q[i] - Q[i + 1]);
-      const double inLeft2 = positivePart(Q[i - 2] - Q[i]), outRight2 = positivePart(Q[i] - Q[i + 2]);
-      // Products before the difference: GCC turns `x − max(y, 0)` into a branch, which stops vectorisation.
-      viscous = (linear1 * inLeft1 + linear2 * inLeft2) - (linear1 * outRight1 + linear2 * outRight2);
-    }
-    double next = Q[i] - momentumRate * gradient + viscous;
-    if constexpr (kUnsteady) next -= unsteadyRate * J[i];
-    if constexpr (!std::is_same_v<Steady, NoSteadyFriction>) next /= 1.0 + frictionFactor * impedanceAt(steady, Q, i);
-    if constexpr (kPlain) {
-      out[i] = next;
-    } else {
-      out[i] = a * base[i] + b * next;
-    }
   }
 }
 
@@ -235,19 +188,31 @@ void SphSegment::momentumStage(const Steady& steady, const double* H, const doub
     momentumKernel<Steady, kUnsteady, 0, true>(steady, i, i, K, stencils_.gradientRow(i), vl, vq, n, momentumRate_,
                                          unsteadyRate_, frictionFactor_, J, H, Q, base, a, b, out);
   }
-  // Interior: one fixed stencil, every neighbour in range.
+  // Interior: one fixed stencil, every neighbour in range. The CSPM interior gradient row is
+  // antisymmetric (w_{−k} = −w_k, centre weight Σ of the others, zero in exact arithmetic), so
+  // Σ_m w_m f_{i−K+m} = w_1 (f_{i+1} − f_{i−1}) + w_2 (f_{i+2} − f_{i−2}): two products, not five.
   if (K == kDefaultHalfWidth) {
     const double* w = stencils_.gradientRow(K);
-    auto interior = [&]<bool kPlain, bool kQuadratic>() {
-      momentumInterior<Steady, kUnsteady, kPlain, kQuadratic>(steady, K, n - K, w[K + 1], w[K + 2], vl[1], vl[2], vq[1],
-                                                              vq[2], momentumRate_, unsteadyRate_, frictionFactor_, J,
-                                                              H, Q, base, a, b, out);
-    };
-    const bool plain = a == 0.0 && b == 1.0, quadratic = parameters_.settings.beta != 0.0;
-    if (plain && quadratic) interior.template operator()<true, true>();
-    if (plain && !quadratic) interior.template operator()<true, false>();
-    if (!plain && quadratic) interior.template operator()<false, true>();
-    if (!plain && !quadratic) interior.template operator()<false, false>();
+    SphMomentumCoefficients c;
+    c.w1 = w[K + 1];
+    c.w2 = w[K + 2];
+    c.linear1 = vl[1];
+    c.linear2 = vl[2];
+    c.quadratic1 = vq[1];
+    c.quadratic2 = vq[2];
+    c.momentumRate = momentumRate_;
+    c.unsteadyRate = unsteadyRate_;
+    c.frictionFactor = frictionFactor_;
+    const double* F = nullptr;
+    if constexpr (std::is_same_v<Steady, FrozenSteadyFriction>) {
+      c.frictionQuadratic = steady.quadratic;
+      c.frictionLinear = steady.linear;
+    }
+    if constexpr (std::is_same_v<Steady, PointImpedance>) F = steady.values;
+    c.a = a;
+    c.b = b;
+    const bool plain = a == 0.0 && b == 1.0;
+    (plain ? plainInterior_ : blendedInterior_)(c, K, n - K, J, F, H, Q, base, out);
   } else {
     momentumKernel<Steady, kUnsteady, 0, false>(steady, K, n - K, K, stencils_.gradientRow(K), vl, vq, n, momentumRate_,
                                          unsteadyRate_, frictionFactor_, J, H, Q, base, a, b, out);

@@ -18,6 +18,7 @@
 #include "friction/unsteady_friction.hpp"
 #include "segment/pipe_segment.hpp"
 #include "segment/sph_kernel.hpp"
+#include "segment/sph_momentum_interior.hpp"
 #include "surge/end_relation.hpp"
 #include "surge/sph_settings.hpp"
 
@@ -84,6 +85,8 @@ class SphSegment final : public PipeSegment {
   std::vector<double> head_, flow_, nextHead_, nextFlow_;
   std::vector<double> stageHead_, stageFlow_, stage2Head_, stage2Flow_;  // SSP-RK3 only
   mutable std::vector<double> stageImpedance_;  // quasi-steady friction only: F at every particle, per stage
+  // The interior momentum loop (K = 2) of a whole-step stage and of a blended one.
+  SphMomentumInterior plainInterior_ = nullptr, blendedInterior_ = nullptr;
 };
 
 }  // namespace surge
