@@ -1,13 +1,17 @@
 // results.h5: /time, /nodes/<name>/head (+ head_downstream, flow of an inline valve), /pipes/<name>/{flow_start,flow_end,head_start,head_end},
 // /probes/<name>/{head,flow}, /pipes/<name>/profile/*, /pipes/<name>/envelope/*; a `units` attribute
 // on every dataset; the input YAML and the program version on the root group. Time series are
-// created at their planned size, each recorder block written into its place in the file.
+// created at their planned size, each recorder block written into its place in the file. A pipe
+// end's head is a hard link to the dataset of the head it equals (its node's, or an inline valve's
+// downstream head; sampleSeriesSources in simulation/recorder.hpp).
 //
 // A 10 000-pipe network has 46 000 series and 100 000 attributes, so the per-object cost of HDF5
 // is what this file's speed is made of (docs/performance.md §Output): objects are made through the
 // C API with one string type, dataspace and property list each, and without modification times
 // (which also makes two runs of the same network write the same bytes).
 #include "io/results_file.hpp"
+
+#include "simulation/recorder.hpp"
 
 #include "surge/results_writer.hpp"
 
@@ -208,7 +212,10 @@ struct ResultsFile::Datasets {
   FileIdentifier file;
   ObjectFactory factory;
   int descriptor = -1;                    // the same file, for the blocks' raw bytes
-  std::vector<AppendableDataset> series;  // in SampleBlock's series order
+  // The datasets of the series that are their own source (sampleSeriesSources), in SampleBlock's
+  // series order, and which series each is; the other series are hard links to their source's.
+  std::vector<AppendableDataset> series;
+  std::vector<std::size_t> seriesIndex;
   std::vector<ProfileDatasets> profiles;  // [profile]
   std::vector<std::string> pipeNames;     // [pipe], for the envelope groups
   ~Datasets() {
@@ -240,7 +247,32 @@ ResultsFile::ResultsFile(const Simulation& simulation, const Recording& recordin
   if (file.id < 0) throw H5::FileIException("H5Fcreate", refusal());
   datasets_->descriptor = open(path.c_str(), O_WRONLY | O_CLOEXEC);
   if (datasets_->descriptor < 0) throw H5::FileIException("open", std::string("cannot open for writing: ") + std::strerror(errno));
+  // Each series is a dataset at its path, or for a pipe end's head a hard link to the dataset of
+  // the series it equals by construction (sampleSeriesSources): the same values, stored and
+  // written once (a 10 226-pipe network has 46 091 series and 25 639 sources).
+  const std::vector<std::size_t> sources = sampleSeriesSources(network, recording);
+  // A link is made from the open `nodes` group to the open pipe group, so that HDF5 looks up one
+  // node's name and not three names from the root (by full paths the links took as long as the
+  // datasets); the few whose source comes later (an inline valve's downstream head), at the end.
+  hid_t nodesGroup = H5I_INVALID_HID;
+  const std::size_t nodeCount = network.nodes.size();
+  std::vector<std::string> seriesPath;  // [series], from the root
+  std::vector<std::size_t> laterLinks;
   std::vector<AppendableDataset>& series = datasets_->series;
+  auto addSeries = [&](hid_t group, const std::string& groupPath, const char* name, const char* units) {
+    const std::size_t s = seriesPath.size();
+    seriesPath.push_back(groupPath + name);
+    const std::size_t source = sources[s];
+    if (source != s && source >= 1 && source <= nodeCount) {
+      const std::string inNodes = network.nodes[source - 1].name + "/head";
+      check(H5Lcreate_hard(nodesGroup, inNodes.c_str(), group, name, H5P_DEFAULT, H5P_DEFAULT), "H5Lcreate_hard");
+    } else if (source != s) {
+      laterLinks.push_back(s);
+    } else {
+      series.emplace_back(factory, group, name, units, sampleRows);
+      datasets_->seriesIndex.push_back(s);
+    }
+  };
   const hid_t root = file.id;
   factory.writeString(root, "surge_version", SURGE_VERSION);
   factory.writeString(root, "network_name", network.name);
@@ -248,14 +280,15 @@ ResultsFile::ResultsFile(const Simulation& simulation, const Recording& recordin
   factory.writeString(root, "network_yaml", network.sourceText);
   factory.writeNumber(root, "time_step", simulation.plan().dt);
   factory.writeString(root, "units_note", "SI units throughout; each dataset has a `units` attribute");
-  series.emplace_back(factory, root, "time", "s", sampleRows);
+  addSeries(root, "/", "time", "s");
 
   Handle nodes(factory.createGroup(root, "nodes"), H5Gclose, "H5Gcreate2");
+  nodesGroup = nodes.get();
   for (std::size_t n = 0; n < network.nodes.size(); ++n) {
     const NodeDefinition& node = network.nodes[n];
     Handle group(factory.createGroup(nodes.get(), node.name), H5Gclose, "H5Gcreate2");
     factory.writeString(group.get(), "type", nodeKindName(node.kind));
-    series.emplace_back(factory, group.get(), "head", "m", sampleRows);
+    addSeries(group.get(), "/nodes/" + node.name + "/", "head", "m");
   }
   Handle pipes(factory.createGroup(root, "pipes"), H5Gclose, "H5Gcreate2");
   for (const PipeDefinition& pipe : network.pipes) {
@@ -265,10 +298,11 @@ ResultsFile::ResultsFile(const Simulation& simulation, const Recording& recordin
     factory.writeString(group.get(), "end_node", pipe.endNode);
     factory.writeString(group.get(), "solver", solverName(network.solverOf(pipe)));
     factory.writeString(group.get(), "friction", frictionName(network.frictionOf(pipe).model));
-    series.emplace_back(factory, group.get(), "flow_start", "m^3/s", sampleRows);
-    series.emplace_back(factory, group.get(), "flow_end", "m^3/s", sampleRows);
-    series.emplace_back(factory, group.get(), "head_start", "m", sampleRows);
-    series.emplace_back(factory, group.get(), "head_end", "m", sampleRows);
+    const std::string path = "/pipes/" + pipe.name + "/";
+    addSeries(group.get(), path, "flow_start", "m^3/s");
+    addSeries(group.get(), path, "flow_end", "m^3/s");
+    addSeries(group.get(), path, "head_start", "m");
+    addSeries(group.get(), path, "head_end", "m");
   }
   if (!recording.probes.empty()) {
     Handle probes(factory.createGroup(root, "probes"), H5Gclose, "H5Gcreate2");
@@ -276,16 +310,22 @@ ResultsFile::ResultsFile(const Simulation& simulation, const Recording& recordin
       Handle group(factory.createGroup(probes.get(), probe.name), H5Gclose, "H5Gcreate2");
       factory.writeString(group.get(), "pipe", network.pipes[probe.pipe].name);
       factory.writeNumber(group.get(), "x", probe.position);
-      series.emplace_back(factory, group.get(), "head", "m", sampleRows);
-      series.emplace_back(factory, group.get(), "flow", "m^3/s", sampleRows);
+      const std::string path = "/probes/" + probe.name + "/";
+      addSeries(group.get(), path, "head", "m");
+      addSeries(group.get(), path, "flow", "m^3/s");
     }
   }
   // An inline valve's `head` is its upstream side; the downstream side and the flow through it.
   for (const Recording::InlineValve& valve : recording.inlineValves) {
     Handle group(H5Gopen2(nodes.get(), network.nodes[valve.node].name.c_str(), H5P_DEFAULT), H5Gclose, "H5Gopen2");
     factory.writeString(group.get(), "head_side", "upstream (pipe '" + network.pipes[valve.upstreamPipe].name + "')");
-    series.emplace_back(factory, group.get(), "head_downstream", "m", sampleRows);
-    series.emplace_back(factory, group.get(), "flow", "m^3/s", sampleRows);
+    const std::string path = "/nodes/" + network.nodes[valve.node].name + "/";
+    addSeries(group.get(), path, "head_downstream", "m");
+    addSeries(group.get(), path, "flow", "m^3/s");
+  }
+  for (const std::size_t s : laterLinks) {
+    check(H5Lcreate_hard(root, seriesPath[sources[s]].c_str(), root, seriesPath[s].c_str(), H5P_DEFAULT, H5P_DEFAULT),
+          "H5Lcreate_hard");
   }
   for (const Recording::Profile& profile : recording.profiles) {
     Handle pipe(H5Gopen2(pipes.get(), network.pipes[profile.pipe].name.c_str(), H5P_DEFAULT), H5Gclose, "H5Gopen2");
@@ -304,7 +344,9 @@ ResultsFile::~ResultsFile() = default;
 
 void ResultsFile::appendSamples(const SampleBlock& block) {
   const int descriptor = datasets_->descriptor;
-  for (std::size_t s = 0; s < datasets_->series.size(); ++s) datasets_->series[s].append(descriptor, block.series(s), block.rows);
+  for (std::size_t k = 0; k < datasets_->series.size(); ++k) {
+    datasets_->series[k].append(descriptor, block.series(datasets_->seriesIndex[k]), block.rows);
+  }
 }
 
 void ResultsFile::appendProfile(const ProfileBlock& block) {

@@ -58,36 +58,43 @@ static std::size_t plannedRowsOf(long steps, long stride) {
   return static_cast<std::size_t>(steps / stride + 1 + (steps % stride != 0 ? 1 : 0));
 }
 
-// The column of each sample series (Recorder::columnOfSeries_): its own for the time, the node
-// heads, the pipe-end flows, the probes and the inline valves; for a pipe end's head, the head
-// column of the node it meets, or the downstream-head column of the inline valve whose downstream
-// side it is.
-static std::vector<std::size_t> sampleColumns(const NetworkDefinition& network, const Recording& r) {
+std::vector<std::size_t> sampleSeriesSources(const NetworkDefinition& network, const Recording& r) {
   const std::size_t nodes = network.nodes.size(), pipes = network.pipes.size();
-  const std::size_t firstPipe = 1 + nodes, firstProbe = firstPipe + 2 * pipes;
-  std::unordered_map<std::string, std::size_t> nodeColumn;
-  for (std::size_t n = 0; n < nodes; ++n) nodeColumn.emplace(network.nodes[n].name, 1 + n);
-  std::vector<std::size_t> startHead(pipes), endHead(pipes);
+  const std::size_t firstPipe = 1 + nodes;
+  std::unordered_map<std::string, std::size_t> nodeSeries;
+  for (std::size_t n = 0; n < nodes; ++n) nodeSeries.emplace(network.nodes[n].name, 1 + n);
+  std::vector<std::size_t> sources(SampleBlock::seriesCount(nodes, pipes, r.probes.size(), r.inlineValves.size()));
+  for (std::size_t s = 0; s < sources.size(); ++s) sources[s] = s;
   for (std::size_t p = 0; p < pipes; ++p) {
-    startHead[p] = nodeColumn.at(network.pipes[p].startNode);
-    endHead[p] = nodeColumn.at(network.pipes[p].endNode);
+    std::size_t* pipe = sources.data() + firstPipe + 4 * p;
+    pipe[SampleBlock::headStart] = nodeSeries.at(network.pipes[p].startNode);
+    pipe[SampleBlock::headEnd] = nodeSeries.at(network.pipes[p].endNode);
   }
-  const std::size_t firstValve = firstProbe + 2 * r.probes.size();
+  const std::size_t firstValve = firstPipe + 4 * pipes + 2 * r.probes.size();
   for (std::size_t k = 0; k < r.inlineValves.size(); ++k) {
     const Recording::InlineValve& valve = r.inlineValves[k];
-    const std::size_t downstream = firstValve + 2 * k + SampleBlock::valveHeadDownstream;
-    (valve.downstreamEndsAtValve ? endHead : startHead)[valve.downstreamPipe] = downstream;
+    const std::size_t pipe = firstPipe + 4 * static_cast<std::size_t>(valve.downstreamPipe);
+    sources[pipe + (valve.downstreamEndsAtValve ? SampleBlock::headEnd : SampleBlock::headStart)] =
+        firstValve + 2 * k + SampleBlock::valveHeadDownstream;
   }
-  std::vector<std::size_t> columns(SampleBlock::seriesCount(nodes, pipes, r.probes.size(), r.inlineValves.size()));
-  for (std::size_t s = 0; s < firstPipe; ++s) columns[s] = s;
-  for (std::size_t p = 0; p < pipes; ++p) {
-    std::size_t* pipe = columns.data() + firstPipe + 4 * p;
-    pipe[SampleBlock::flowStart] = firstPipe + 2 * p;
-    pipe[SampleBlock::flowEnd] = firstPipe + 2 * p + 1;
-    pipe[SampleBlock::headStart] = startHead[p];
-    pipe[SampleBlock::headEnd] = endHead[p];
+  return sources;
+}
+
+// The column of each sample series (Recorder::columnOfSeries_): the series that are their own
+// source (sampleSeriesSources) get a column each, in series order: the time, the node heads, each
+// pipe's flowStart and flowEnd, the probes and the inline valves; the others, the column of their source.
+static std::vector<std::size_t> sampleColumns(const NetworkDefinition& network, const Recording& r) {
+  const std::vector<std::size_t> sources = sampleSeriesSources(network, r);
+  std::vector<std::size_t> columns(sources.size());
+  std::size_t next = 0;
+  for (std::size_t s = 0; s < sources.size(); ++s) {
+    if (sources[s] == s) columns[s] = next++;
   }
-  for (std::size_t s = firstPipe + 4 * pipes; s < columns.size(); ++s) columns[s] = s - 2 * pipes;
+  // A source precedes every series that shares it, except the inline valves' own downstream-head
+  // series, which come after the pipes: a second pass gives those pipe ends their columns.
+  for (std::size_t s = 0; s < sources.size(); ++s) {
+    if (sources[s] != s) columns[s] = columns[sources[s]];
+  }
   return columns;
 }
 

@@ -28,6 +28,15 @@ class MemoryRecordingSink final : public RecordingSink {
 // as a run streaming to that sink would have (used to write results.h5 after an in-memory run).
 void replayRecording(const Recording& recording, RecordingSink& sink);
 
+// For every sample series (SampleBlock's order), the series whose values it has by construction:
+// itself, except for a pipe end's head, which is the head of the node it meets, or for the downstream
+// side of an inline valve that valve's downstream-head series. Every node solve sets the heads of the
+// pipe ends that meet at a node to the node's head and every segment takes them as its end heads
+// (linearHeadProfile makes it so at t = 0 too); tested bit for bit at every step
+// (ShippedNetwork.PipeEndHeadsAreTheirNodesHeadsAtEveryStep). The recorder stores each source once,
+// and results.h5 makes the others hard links to their source's dataset.
+std::vector<std::size_t> sampleSeriesSources(const NetworkDefinition& network, const Recording& recording);
+
 class Recorder {
  public:
   Recorder(const NetworkDefinition& network, const TimeStepPlan& plan);

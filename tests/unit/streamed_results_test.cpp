@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <stdexcept>
 #include <set>
 #include <thread>
 #include <utility>
@@ -38,6 +39,7 @@ struct Dataset {
   std::vector<hsize_t> shape;
   std::vector<double> values;
   std::string units;
+  haddr_t address = HADDR_UNDEF;  // of the object: equal for two names of one dataset (hard links)
 };
 
 std::string stringAttribute(const H5::H5Object& object, const std::string& name) {
@@ -53,19 +55,28 @@ struct FileContents {
   std::map<std::string, std::string> groupAttributes;  // "path@name" → value
 };
 
-herr_t collectObject(hid_t root, const char* name, const H5O_info_t* info, void* data) {
-  std::vector<std::pair<std::string, H5O_type_t>>& objects = *static_cast<std::vector<std::pair<std::string, H5O_type_t>>*>(data);
-  (void)root;
-  objects.emplace_back(name, info->type);
+struct VisitedLink {
+  std::string name;
+  H5O_type_t type;
+  haddr_t address;
+};
+
+// Every link, not every object: a pipe end's head is a hard link to its node's head dataset, one
+// object under two names, which H5Ovisit (and h5py's visititems) would report once.
+herr_t collectLink(hid_t root, const char* name, const H5L_info_t*, void* data) {
+  std::vector<VisitedLink>& links = *static_cast<std::vector<VisitedLink>*>(data);
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(root, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return -1;
+  links.push_back({name, info.type, info.addr});
   return 0;
 }
 
 FileContents readContents(const fs::path& path) {
   H5::H5File file(path.string(), H5F_ACC_RDONLY);
-  std::vector<std::pair<std::string, H5O_type_t>> objects;
-  H5Ovisit(file.getId(), H5_INDEX_NAME, H5_ITER_INC, collectObject, &objects);
+  std::vector<VisitedLink> objects;
+  if (H5Lvisit(file.getId(), H5_INDEX_NAME, H5_ITER_INC, collectLink, &objects) < 0) throw std::runtime_error("H5Lvisit failed");
   FileContents contents;
-  for (const auto& [name, type] : objects) {
+  for (const auto& [name, type, address] : objects) {
     if (type == H5O_TYPE_DATASET) {
       const H5::DataSet dataset = file.openDataSet(name);
       Dataset read;
@@ -75,6 +86,7 @@ FileContents readContents(const fs::path& path) {
       read.values.resize(space.getSimpleExtentNpoints());
       if (!read.values.empty()) dataset.read(read.values.data(), H5::PredType::NATIVE_DOUBLE);
       read.units = stringAttribute(dataset, "units");
+      read.address = address;
       contents.datasets[name] = std::move(read);
     } else if (type == H5O_TYPE_GROUP) {
       const H5::Group group = file.openGroup(name);
@@ -169,6 +181,48 @@ TEST(StreamedResults, InlineValveSeriesStreamLikeTheOthers) {
   const int node = recording.inlineValves[0].node;
   EXPECT_EQ(actual.datasets.at("nodes/" + valve + "/head_downstream").values.front(), inMemory.steadyState().downstreamHead[node]);
   EXPECT_DOUBLE_EQ(actual.datasets.at("nodes/" + valve + "/flow").values.front(), inMemory.steadyState().valveFlow[node]);
+  fs::remove_all(directory);
+}
+
+// A pipe end's head equals the head of the node it meets (for the downstream side of an inline valve,
+// the valve's downstream head) at every step, so results.h5 stores it once: /pipes/<pipe>/head_start
+// and head_end are hard links to that dataset, and every other series is a dataset of its own.
+TEST(StreamedResults, PipeEndHeadsAreHardLinksToTheHeadsTheyEqual) {
+  const fs::path directory = scratchDirectory("links");
+  const NetworkDefinition network = loadNetworkFile(testing::sourcePath("networks/inline_valve.yaml"));
+  Simulation inMemory(network), streamed(network);
+  writeBothWays(directory, inMemory, streamed);
+  const FileContents contents = readContents(directory / "streamed" / "results.h5");
+  // The recorder's own series (each pipe end's head taken from its source's column; that the
+  // segments' end heads are those values is ShippedNetwork.PipeEndHeadsAreTheirNodesHeadsAtEveryStep).
+  const Recording& recording = inMemory.recording();
+  ASSERT_EQ(recording.inlineValves.size(), 1U);
+  const Recording::InlineValve& valve = recording.inlineValves[0];
+  const std::string valveName = network.nodes[valve.node].name;
+  auto address = [&](const std::string& path) { return contents.datasets.at(path).address; };
+  std::set<haddr_t> distinct;
+  for (const auto& [name, dataset] : contents.datasets) {
+    if (name.find("/profile/") == std::string::npos && name.find("/envelope/") == std::string::npos) distinct.insert(dataset.address);
+  }
+  std::size_t linked = 0;
+  for (std::size_t p = 0; p < network.pipes.size(); ++p) {
+    const PipeDefinition& pipe = network.pipes[p];
+    const std::string path = "pipes/" + pipe.name + "/";
+    std::string startSource = "nodes/" + pipe.startNode + "/head", endSource = "nodes/" + pipe.endNode + "/head";
+    if (static_cast<int>(p) == valve.downstreamPipe) {
+      (valve.downstreamEndsAtValve ? endSource : startSource) = "nodes/" + valveName + "/head_downstream";
+    }
+    EXPECT_EQ(address(path + "head_start"), address(startSource)) << pipe.name;
+    EXPECT_EQ(address(path + "head_end"), address(endSource)) << pipe.name;
+    EXPECT_NE(address(path + "flow_start"), address(path + "flow_end")) << pipe.name;
+    EXPECT_EQ(contents.datasets.at(path + "head_start").values, recording.pipeEnds[p].headStart) << pipe.name;
+    EXPECT_EQ(contents.datasets.at(path + "head_end").values, recording.pipeEnds[p].headEnd) << pipe.name;
+    linked += 2;
+  }
+  // Time, the node heads, two flows a pipe, the probes' and the valve's series: one object each.
+  const std::size_t series = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), recording.probes.size(),
+                                                      recording.inlineValves.size());
+  EXPECT_EQ(distinct.size(), series - linked);
   fs::remove_all(directory);
 }
 
