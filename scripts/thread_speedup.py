@@ -43,9 +43,20 @@ def timed_run(surge, network, out, threads):
 
 
 def datasets(path):
+    """Every dataset by every name: walks the links, not the objects (visititems reports a dataset
+    once, and a pipe end's head is a hard link to its node's head, docs/cli.md)."""
     values = {}
+
+    def walk(group, prefix):
+        for name in group.keys():
+            item = group[name]
+            if isinstance(item, h5py.Dataset):
+                values[prefix + name] = item[()]
+            else:
+                walk(item, prefix + name + "/")
+
     with h5py.File(path) as handle:
-        handle.visititems(lambda name, item: values.__setitem__(name, item[()]) if isinstance(item, h5py.Dataset) else None)
+        walk(handle, "")
     return values
 
 

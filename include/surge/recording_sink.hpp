@@ -12,7 +12,9 @@ namespace surge {
 // column for several series (the recorder stores each pipe end's head as the column of the node's
 // head that it equals, recorder.hpp). rowCapacity is a stride, at least `rows` and possibly more
 // than the rows a block ever holds (the recorder pads its columns to whole cache lines). Read the
-// series through series(s) and the accessors below, never by offsets. The series are, in order:
+// series through series(s) and the accessors below, never by offsets. A pipe end's head must equal
+// its source series (sampleSeriesSources, simulation/recorder.hpp): results.h5 writes only the
+// sources and makes the pipe ends' heads hard links to them. The series are, in order:
 // time (s); the head of every node (m); per pipe flowStart, flowEnd (m³/s), headStart, headEnd (m); per probe head (m), flow (m³/s); per inline
 // valve (Recording::inlineValves) the downstream-side head (m) and the flow through it (m³/s).
 struct SampleBlock {

@@ -34,7 +34,11 @@ void writeRunOutputs(const Simulation& simulation, const std::string& directory)
 // Destroyed without commit() (a NumericalFailure, any exception), it removes the temporary files,
 // and DIR itself when it created it, so no partial or corrupt output is left behind. Must be
 // created before the first step; `simulation` must outlive it (its destructor may wait for the
-// file's thread, which reads the simulation). Throws OutputError, also from a block handed on or
+// file's thread, which reads the simulation).
+// It can also be started from the network alone, before its Simulation is set up (what `surge run`
+// does): the file is then made while the simulation solves its steady state and builds its
+// segments (0.3 s of a 10 226-pipe network), and attach() hands it the simulation before its first
+// step. A network the time-step plan rejects throws InputError before anything is written. Throws OutputError, also from a block handed on or
 // from commit() when the work on the file's thread failed (e.g. a full disk): the next block after
 // the failure, or the commit, reports it.
 enum class FileWork { alongside, onRunThread };
@@ -42,6 +46,12 @@ enum class FileWork { alongside, onRunThread };
 class StreamedRunOutputs final : public RecordingSink {
  public:
   StreamedRunOutputs(Simulation& simulation, const std::string& directory, FileWork work = FileWork::alongside);
+  // Starts the outputs of a run of `network` (copied); attach its Simulation before the first step.
+  StreamedRunOutputs(const NetworkDefinition& network, const std::string& directory, FileWork work = FileWork::alongside);
+  // The simulation of the network the outputs were started for, before its first step; it must
+  // outlive the outputs. Throws std::logic_error for a simulation of another network, or when one is
+  // attached already (OutputError as the constructor's).
+  void attach(Simulation& simulation);
   ~StreamedRunOutputs() override;
   StreamedRunOutputs(const StreamedRunOutputs&) = delete;
   StreamedRunOutputs& operator=(const StreamedRunOutputs&) = delete;
@@ -51,6 +61,7 @@ class StreamedRunOutputs final : public RecordingSink {
   void appendProfile(const ProfileBlock& block) override;
 
  private:
+  void start(FileWork work);
   struct State;
   std::unique_ptr<State> state_;
 };

@@ -158,12 +158,15 @@ int runCommandLine(int argc, char** argv) {
     surge::applyOverrides(network, overrides);
     surge::validateNetwork(network);
     const double loadSeconds = loading.seconds();
+    // results.h5 is streamed while the run steps, so memory stays proportional to the network; it
+    // is removed again if the run fails (docs/cli.md, "Output files"). It is started first, so that
+    // its file is made on its own thread while the simulation solves its steady state and builds
+    // its segments.
+    surge::StreamedRunOutputs outputs(network, outDirectory);
     surge::Simulation simulation(std::move(network));
     simulation.noteStageSeconds("load", loadSeconds);
     simulation.setThreads(threads);
-    // results.h5 is streamed while the run steps, so memory stays proportional to the network; it
-    // is removed again if the run fails (docs/cli.md, "Output files").
-    surge::StreamedRunOutputs outputs(simulation, outDirectory);
+    outputs.attach(simulation);
     surge::ProgressBar progress(!quiet && surge::standardErrorIsTerminal());
     simulation.run(progress.callback());
     progress.finish();

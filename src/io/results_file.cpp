@@ -223,10 +223,9 @@ struct ResultsFile::Datasets {
   }
 };
 
-ResultsFile::ResultsFile(const Simulation& simulation, const Recording& recording, const std::string& path,
-                         std::size_t samples, std::size_t profileRows)
+ResultsFile::ResultsFile(const NetworkDefinition& network, double timeStep, const Recording& recording,
+                         const std::string& path, std::size_t samples, std::size_t profileRows)
     : datasets_(std::make_unique<Datasets>()) {
-  const NetworkDefinition& network = simulation.network();
   const hsize_t sampleRows = samples;
   H5::Exception::dontPrint();
   FileIdentifier& file = datasets_->file;
@@ -278,7 +277,7 @@ ResultsFile::ResultsFile(const Simulation& simulation, const Recording& recordin
   factory.writeString(root, "network_name", network.name);
   factory.writeString(root, "network_file", network.sourceFile);
   factory.writeString(root, "network_yaml", network.sourceText);
-  factory.writeNumber(root, "time_step", simulation.plan().dt);
+  factory.writeNumber(root, "time_step", timeStep);
   factory.writeString(root, "units_note", "SI units throughout; each dataset has a `units` attribute");
   addSeries(root, "/", "time", "s");
 

@@ -13,13 +13,13 @@ namespace surge {
 
 class ResultsFile final : public RecordingSink {
  public:
-  // Creates (truncates) `path` for `simulation`, with `samples` rows per time series and
-  // `profileRows` per profile. `recording` is the simulation's Recording (simulation.recording()),
-  // of which only the layout is read (probes, inline valves, profiles: what they are and where),
-  // which a run does not change: so the file can be created on another thread while the run steps.
-  // Reads nothing else of the simulation but its network and time step. Throws H5::Exception.
-  ResultsFile(const Simulation& simulation, const Recording& recording, const std::string& path, std::size_t samples,
-              std::size_t profileRows);
+  // Creates (truncates) `path` for a run of `network` at time step `timeStep` (s), with `samples`
+  // rows per time series and `profileRows` per profile. Of `recording` only the layout is read
+  // (probes, inline valves, profiles: what they are and where; recordingLayout gives it before the
+  // run is set up, simulation.recording() after), which a run does not change: so the file can be
+  // created on another thread while the run is set up and steps. Throws H5::Exception.
+  ResultsFile(const NetworkDefinition& network, double timeStep, const Recording& recording, const std::string& path,
+              std::size_t samples, std::size_t profileRows);
   ~ResultsFile() override;
   void appendSamples(const SampleBlock& block) override;
   void appendProfile(const ProfileBlock& block) override;

@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <memory>
@@ -94,7 +95,7 @@ void writeRunOutputs(const Simulation& simulation, const std::string& directory)
     reportingOutputErrors(paths, [&] {
       fs::create_directories(directory);
       const Recording& recording = simulation.recording();
-      ResultsFile file(simulation, recording, paths.resultsTemporary.string(), recording.time.size(),
+      ResultsFile file(simulation.network(), simulation.plan().dt, recording, paths.resultsTemporary.string(), recording.time.size(),
                        recording.profiles.empty() ? 0 : recording.profiles.front().time.size());
       replayRecording(recording, file);
       file.finish(recording);
@@ -113,7 +114,14 @@ void writeRunOutputs(const Simulation& simulation, const std::string& directory)
 constexpr std::size_t kQueuedCopiesLimitBytes = std::size_t{64} << 20;
 
 struct StreamedRunOutputs::State {
-  Simulation& simulation;
+  // What the file is made from: the network (a copy when the outputs start before the simulation
+  // exists, which takes its network by value; else the simulation's), its Δt and what the run will
+  // record (recordingLayout). The simulation, from attach() on.
+  std::shared_ptr<const NetworkDefinition> network;
+  double timeStep = 0.0;
+  long plannedSteps = 0;
+  Recording layout;
+  Simulation* simulation = nullptr;
   fs::path directory;
   OutputPaths paths;
   fs::path createdDirectory{};
@@ -144,36 +152,52 @@ struct StreamedRunOutputs::State {
   }
 };
 
+StreamedRunOutputs::StreamedRunOutputs(const NetworkDefinition& network, const std::string& directory, FileWork work)
+    : state_(new State{std::make_shared<const NetworkDefinition>(network), 0.0, 0, {}, nullptr, fs::path(directory),
+                       OutputPaths(fs::path(directory))}) {
+  start(work);
+}
+
 StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string& directory, FileWork work)
-    : state_(new State{simulation, fs::path(directory), OutputPaths(fs::path(directory))}) {
+    // The simulation's own network (it outlives the outputs), not a copy.
+    : state_(new State{std::shared_ptr<const NetworkDefinition>(std::shared_ptr<const NetworkDefinition>(), &simulation.network()),
+                       0.0, 0, {}, nullptr, fs::path(directory), OutputPaths(fs::path(directory))}) {
+  start(work);
+  attach(simulation);
+}
+
+void StreamedRunOutputs::start(FileWork work) {
+  State& state = *state_;
+  // The plan and the layout first: a network they reject (InputError) leaves the disk untouched.
+  const TimeStepPlan plan = planTimeSteps(*state.network);
+  state.timeStep = plan.dt;
+  state.plannedSteps = plan.steps;
+  state.layout = recordingLayout(*state.network, plan);
   try {
-    reportingOutputErrors(state_->paths, [&] {
-      state_->createdDirectory = createDirectories(state_->directory);
+    reportingOutputErrors(state.paths, [&] {
+      state.createdDirectory = createDirectories(state.directory);
       // The temporary file is created here, empty, whoever fills it: an unwritable directory (or a
       // directory of that name) is an error before the first step on either path below.
-      checkWritable(state_->paths);
-      // Streaming first, so that reading the layout below hands no rows to memory on the way.
-      simulation.streamRecordingTo(*this);
-      const Recording& recording = simulation.recording();
+      checkWritable(state.paths);
       // HDF5 (a thread-safe build) keeps its error printing per thread: off on this one too, which
       // finishes the file.
       H5::Exception::dontPrint();
-      State& state = *state_;
-      auto create = [&state, &simulation, &recording] {
+      auto create = [&state] {
         Stopwatch creating;
-        state.file = std::make_unique<ResultsFile>(simulation, recording, state.paths.resultsTemporary.string(),
-                                                   recording.plannedSamples, recording.plannedProfileRows);
+        state.file = std::make_unique<ResultsFile>(*state.network, state.timeStep, state.layout,
+                                                   state.paths.resultsTemporary.string(), state.layout.plannedSamples,
+                                                   state.layout.plannedProfileRows);
         state.creationSeconds = creating.seconds();
       };
       // Creating results.h5 is serial HDF5 work, one object at a time (1.1 s for the 46 000 series
       // of a 10 226-pipe network, longer than 10 s of its stepping at dx = 10 m on one thread), and
       // each block written is system calls and the kernel's page-cache work (10 % of the reference
       // rig's stepping when it is sampled at every step). Both are done on a thread of their own
-      // while the run steps. Also when every hardware thread steps: that thread then shares the
-      // cores with the stepping, which it slows, but the total is shorter than doing the file's
-      // work first (the 10 226-pipe grid, 10 s, two threads on two cores: medians 2.66 against
-      // 3.06 s at dx = 10 m, 5.69–6.10 against 6.09–6.97 s at dx = 2.5 m; docs/performance.md
-      // §Threads).
+      // while the run is set up and steps. Also when every hardware thread steps: that thread then
+      // shares the cores with the stepping, which it slows, but the total is shorter than doing the
+      // file's work first (the 10 226-pipe grid, 10 s, two threads on two cores: medians 2.66
+      // against 3.06 s at dx = 10 m, 5.69–6.10 against 6.09–6.97 s at dx = 2.5 m;
+      // docs/performance.md §Threads).
       if (work == FileWork::alongside) {
         try {
           state.fileThread = std::make_unique<FileThread>(kQueuedCopiesLimitBytes);
@@ -184,14 +208,38 @@ StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string
         state.fileThread->submit(create, 0);
       } else {
         create();
-        simulation.noteStageSeconds("results_file_create", state.creationSeconds);
-        simulation.noteStageSeconds("results_file_wait", 0.0);
       }
     });
   } catch (...) {
     state_->discard();
     throw;
   }
+}
+
+void StreamedRunOutputs::attach(Simulation& simulation) {
+  State& state = *state_;
+  if (state.simulation) throw std::logic_error("StreamedRunOutputs::attach: a simulation is attached already");
+  const Recording& layout = state.layout;
+  // The simulation's recording must be the one the file was made for (the same network).
+  if (simulation.plan().steps != state.plannedSteps || simulation.plan().dt != state.timeStep ||
+      simulation.network().nodes.size() != state.network->nodes.size() ||
+      simulation.network().pipes.size() != state.network->pipes.size()) {
+    throw std::logic_error("StreamedRunOutputs::attach: the simulation is not of the network the outputs were started for");
+  }
+  try {
+    // Streaming first, so that reading the layout below hands no rows to memory on the way.
+    simulation.streamRecordingTo(*this);
+    const Recording& recording = simulation.recording();
+    if (recording.plannedSamples != layout.plannedSamples || recording.plannedProfileRows != layout.plannedProfileRows ||
+        recording.sampleRowsPerBlock != layout.sampleRowsPerBlock || recording.probes.size() != layout.probes.size() ||
+        recording.profiles.size() != layout.profiles.size() || recording.inlineValves.size() != layout.inlineValves.size()) {
+      throw std::logic_error("StreamedRunOutputs::attach: the simulation records other series than the file was made for");
+    }
+  } catch (...) {
+    state_->discard();
+    throw;
+  }
+  state.simulation = &simulation;
 }
 
 StreamedRunOutputs::~StreamedRunOutputs() {
@@ -204,20 +252,30 @@ void StreamedRunOutputs::appendSamples(const SampleBlock& block) {
   reportingOutputErrors(state_->paths, [&] {
     State& state = *state_;
     const std::size_t series = SampleBlock::seriesCount(block.nodes, block.pipes, block.probes, block.inlineValves);
-    const std::size_t doubles = series * block.rows;
-    if (!state.copies(doubles * sizeof(double))) {
+    // The block's stored columns, packed (rowCapacity = rows), with its map from series to column:
+    // a pipe end's head shares its node's column (recorder.hpp), and the copy keeps it so.
+    std::size_t columns = series;
+    if (block.columns) columns = 1 + *std::max_element(block.columns, block.columns + series);
+    const std::size_t doubles = columns * block.rows;
+    const std::size_t bytes = doubles * sizeof(double) + (block.columns ? series * sizeof(std::size_t) : 0);
+    if (!state.copies(bytes)) {
       state.fileWithEveryBlock().appendSamples(block);
       return;
     }
     std::shared_ptr<double[]> values(new double[doubles]);
-    for (std::size_t s = 0; s < series; ++s) {
-      std::memcpy(values.get() + s * block.rows, block.series(s), block.rows * sizeof(double));
+    for (std::size_t c = 0; c < columns; ++c) {
+      std::memcpy(values.get() + c * block.rows, block.values + c * block.rowCapacity, block.rows * sizeof(double));
+    }
+    std::shared_ptr<std::size_t[]> columnOfSeries;
+    if (block.columns) {
+      columnOfSeries.reset(new std::size_t[series]);
+      std::copy(block.columns, block.columns + series, columnOfSeries.get());
     }
     SampleBlock copy = block;
     copy.rowCapacity = block.rows;
     copy.values = values.get();
-    copy.columns = nullptr;  // every series packed in its own column
-    state.fileThread->submit([&state, copy, values] { state.file->appendSamples(copy); }, doubles * sizeof(double));
+    copy.columns = columnOfSeries.get();
+    state.fileThread->submit([&state, copy, values, columnOfSeries] { state.file->appendSamples(copy); }, bytes);
   });
 }
 
@@ -244,22 +302,22 @@ void StreamedRunOutputs::appendProfile(const ProfileBlock& block) {
 
 void StreamedRunOutputs::commit() {
   // The recorder hands its last block on when the last planned step is taken.
-  if (state_->simulation.stepsTaken() != state_->simulation.plan().steps) {
+  if (!state_->simulation) throw std::logic_error("StreamedRunOutputs::commit: no simulation was attached");
+  if (state_->simulation->stepsTaken() != state_->simulation->plan().steps) {
     throw std::logic_error("StreamedRunOutputs::commit: the run has not taken exactly its planned steps");
   }
   reportingOutputErrors(state_->paths, [&] {
     State& state = *state_;
     ResultsFile& file = state.fileWithEveryBlock();  // the file made, and the stepping's blocks written
-    if (state.fileThread) {
-      state.simulation.noteStageSeconds("results_file_create", state.creationSeconds);
-      state.simulation.noteStageSeconds("results_file_wait", state.fileThread->waitedSeconds());
-      state.fileThread.reset();  // idle now: the rest is written here
-    }
+    Simulation& simulation = *state.simulation;
+    simulation.noteStageSeconds("results_file_create", state.creationSeconds);
+    simulation.noteStageSeconds("results_file_wait", state.fileThread ? state.fileThread->waitedSeconds() : 0.0);
+    state.fileThread.reset();  // idle now (if there was one): the rest is written here
     Stopwatch stopwatch;
-    file.finish(state.simulation.recording());  // recording() hands the last block on first
+    file.finish(simulation.recording());  // recording() hands the last block on first
     state.file.reset();
-    state.simulation.noteStageSeconds("results_file_finish", stopwatch.seconds());
-    writeSummaryAndRename(state.simulation, state.paths);
+    simulation.noteStageSeconds("results_file_finish", stopwatch.seconds());
+    writeSummaryAndRename(simulation, state.paths);
   });
   state_->committed = true;
 }

@@ -180,6 +180,8 @@ SURGE_AVX512 void momentumInteriorAvx512(const SphMomentumCoefficients& coeffici
   const int lastFlux = last + 2;
   auto fluxesAt = [&](int j) SURGE_AVX512 {
     if (j + 7 <= lastFlux) return pairFluxes<kQuadratic, false>(c, Q, j, 0xFF);
+    // Past the last flux no lane is needed: no pointer is formed beyond the neighbours either.
+    if (j > lastFlux) return PairFluxes{c.zero, c.zero, c.zero};
     return pairFluxes<kQuadratic, true>(c, Q, j, laneMask(lastFlux - j + 1));
   };
   int i = first;
@@ -241,7 +243,10 @@ SphMomentumInterior sphMomentumInterior(SteadyFrictionKind friction, bool unstea
 
 bool sphExplicitAvx512Available() {
 #if SURGE_SPH_EXPLICIT_AVX512
-  static const bool available = __builtin_cpu_supports("avx512f");
+  static const bool available = [] {
+    __builtin_cpu_init();  // also when called during static initialisation
+    return __builtin_cpu_supports("avx512f") != 0;
+  }();
   return available;
 #else
   return false;

@@ -4,7 +4,9 @@
 // baseline x86-64 (SURGE_HOT_LOOP), and an explicit AVX-512 one. GCC compiles the viscosity's
 // max(Q_l − Q_r, 0) in the portable loop as a compare and a masked move, two of the loop's ~30
 // vector instructions per eight particles where one vmaxpd does; the explicit version uses vmaxpd
-// and otherwise the portable loop's operations in its order.
+// and otherwise the portable loop's operations in its order. The same bits also need the build's
+// -ffp-contract=off (CMakeLists.txt, util/vector_clones.hpp): GCC treats the intrinsics' multiplies
+// and adds as ordinary arithmetic and would otherwise fuse some of them, differently in each version.
 #pragma once
 
 #include "friction/steady_friction.hpp"

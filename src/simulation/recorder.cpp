@@ -98,9 +98,8 @@ static std::vector<std::size_t> sampleColumns(const NetworkDefinition& network, 
   return columns;
 }
 
-Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
-  Recording& r = recording_;
-  lastStep_ = plan.steps;
+Recording recordingLayout(const NetworkDefinition& network, const TimeStepPlan& plan) {
+  Recording r;
   r.sampleStride = strideFor(network.outputs.samplingInterval, plan.dt);
   r.nodeHead.resize(network.nodes.size());
   r.pipeEnds.resize(network.pipes.size());
@@ -157,18 +156,11 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
     valve.downstreamExtremes = {-INFINITY, INFINITY, 0.0, 0.0};
     r.inlineValves.push_back(std::move(valve));
   }
-  seriesCount_ = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), r.probes.size(), r.inlineValves.size());
-  columnCount_ = seriesCount_ - 2 * network.pipes.size();
-  columnOfSeries_ = sampleColumns(network, r);
   r.plannedSamples = plannedRowsOf(plan.steps, r.sampleStride);
   // Rows per block as if every series had its column: the same blocks, so the same writes, as
   // before the heads shared their nodes' columns; the block is that much smaller.
-  r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), seriesCount_ * sizeof(double), r.plannedSamples);
-  columnStride_ = (r.sampleRowsPerBlock + kStagedRows - 1) / kStagedRows * kStagedRows;
-  sampleStorage_.assign(columnCount_ * columnStride_ + kDoublesPerCacheLine, 0.0);  // room to start on a line boundary
-  samples_ = firstLineOf(sampleStorage_);
-  streamsColumns_ = kStreamsColumns && columnCount_ * columnStride_ * sizeof(double) >= kSmallestStreamedBlockBytes;
-  stage_.assign(kStagedRows * columnCount_, 0.0);
+  const std::size_t series = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), r.probes.size(), r.inlineValves.size());
+  r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), series * sizeof(double), r.plannedSamples);
   std::size_t widestProfile = 0, profilePoints = 0;
   for (const Recording::Profile& profile : r.profiles) {
     widestProfile = std::max(widestProfile, profile.position.size());
@@ -180,6 +172,20 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) {
     r.profileRowsPerBlock = rowsPerBlock(widestProfile * sizeof(double), (2 * profilePoints + r.profiles.size()) * sizeof(double),
                                          r.plannedProfileRows);
   }
+  return r;
+}
+
+Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) : recording_(recordingLayout(network, plan)) {
+  const Recording& r = recording_;
+  lastStep_ = plan.steps;
+  seriesCount_ = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), r.probes.size(), r.inlineValves.size());
+  columnCount_ = seriesCount_ - 2 * network.pipes.size();
+  columnOfSeries_ = sampleColumns(network, r);
+  columnStride_ = (r.sampleRowsPerBlock + kStagedRows - 1) / kStagedRows * kStagedRows;
+  sampleStorage_.assign(columnCount_ * columnStride_ + kDoublesPerCacheLine, 0.0);  // room to start on a line boundary
+  samples_ = firstLineOf(sampleStorage_);
+  streamsColumns_ = kStreamsColumns && columnCount_ * columnStride_ * sizeof(double) >= kSmallestStreamedBlockBytes;
+  stage_.assign(kStagedRows * columnCount_, 0.0);
   // Pipe → its profiles and envelopes, each pipe's in their listed order.
   auto indexByPipe = [&](const auto& items, std::vector<int>& start, std::vector<int>& order) {
     start.assign(network.pipes.size() + 1, 0);

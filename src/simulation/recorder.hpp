@@ -37,6 +37,11 @@ void replayRecording(const Recording& recording, RecordingSink& sink);
 // and results.h5 makes the others hard links to their source's dataset.
 std::vector<std::size_t> sampleSeriesSources(const NetworkDefinition& network, const Recording& recording);
 
+// What a Recorder for `network` and `plan` will record, with every series still empty: strides,
+// probes, profiles, envelopes, inline valves, rows per block and the planned rows (the layout of
+// results.h5, which can so be made before the run is set up).
+Recording recordingLayout(const NetworkDefinition& network, const TimeStepPlan& plan);
+
 class Recorder {
  public:
   Recorder(const NetworkDefinition& network, const TimeStepPlan& plan);

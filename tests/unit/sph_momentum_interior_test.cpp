@@ -2,10 +2,13 @@
 // AVX-512 one must write the portable loop's bits, for every variant and every length (each
 // remainder of its eight-particle blocks), and nothing outside the particles it is given.
 #include <gtest/gtest.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -70,6 +73,34 @@ bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
 
 const SteadyFrictionKind kFrictions[] = {SteadyFrictionKind::none, SteadyFrictionKind::frozen, SteadyFrictionKind::quasi};
 
+// `count` doubles placed against an inaccessible page, right after the last one (`atEnd`) or right
+// before the first: a read outside them faults.
+class GuardedArray {
+ public:
+  GuardedArray(const std::vector<double>& values, bool atEnd) : count_(values.size()) {
+    const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+    const std::size_t bytes = count_ * sizeof(double), dataPages = (bytes + page - 1) / page + 1;
+    size_ = (dataPages + 1) * page;
+    char* base = static_cast<char*>(mmap(nullptr, size_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0));
+    if (base == MAP_FAILED) throw std::runtime_error("mmap failed");
+    base_ = base;
+    char* guard = atEnd ? base + dataPages * page : base;
+    if (mprotect(guard, page, PROT_NONE) != 0) throw std::runtime_error("mprotect failed");
+    data_ = reinterpret_cast<double*>(atEnd ? guard - bytes : guard + page);
+    std::memcpy(data_, values.data(), bytes);
+  }
+  ~GuardedArray() { munmap(base_, size_); }
+  GuardedArray(const GuardedArray&) = delete;
+  GuardedArray& operator=(const GuardedArray&) = delete;
+  double* data() { return data_; }
+  std::vector<double> values() const { return {data_, data_ + count_}; }
+
+ private:
+  std::size_t count_, size_ = 0;
+  void* base_ = nullptr;
+  double* data_ = nullptr;
+};
+
 TEST(SphMomentumInterior, ExplicitAvx512WritesThePortableLoopsBitsForEveryVariantAndLength) {
   if (!sphExplicitAvx512Available()) GTEST_SKIP() << "this processor has no AVX-512F";
   int variants = 0;
@@ -93,6 +124,16 @@ TEST(SphMomentumInterior, ExplicitAvx512WritesThePortableLoopsBitsForEveryVarian
             // Only particles 2..n−2 are written.
             for (int i : {0, 1, reaches - 1, reaches}) ASSERT_EQ(actual.out[i], -1.0) << where << ", particle " << i;
             for (int i = 2; i <= reaches - 2; ++i) ASSERT_NE(actual.out[i], -1.0) << where << ", particle " << i;
+            // Nothing outside particles 0..n is read or written: each array against an
+            // inaccessible page after its last element, then before its first (a read past one faults).
+            for (bool atEnd : {true, false}) {
+              const StageCase source = makeCase(reaches, 17u * reaches + static_cast<unsigned>(variants));
+              GuardedArray head(source.head, atEnd), flow(source.flow, atEnd), loss(source.loss, atEnd);
+              GuardedArray impedance(source.impedance, atEnd), base(source.base, atEnd), out(source.out, atEnd);
+              explicitAvx512(c, 2, reaches - 2, loss.data(), impedance.data(), head.data(), flow.data(), base.data(),
+                             out.data());
+              ASSERT_TRUE(sameBits(expected.out, out.values())) << where << (atEnd ? ", guarded after" : ", guarded before");
+            }
           }
         }
       }

@@ -39,7 +39,7 @@ struct Dataset {
   std::vector<hsize_t> shape;
   std::vector<double> values;
   std::string units;
-  haddr_t address = HADDR_UNDEF;  // of the object: equal for two names of one dataset (hard links)
+  std::string address;  // the object's identity (ObjectIdentity): equal for two names of one dataset
 };
 
 std::string stringAttribute(const H5::H5Object& object, const std::string& name) {
@@ -55,19 +55,29 @@ struct FileContents {
   std::map<std::string, std::string> groupAttributes;  // "path@name" → value
 };
 
+// The identity of an HDF5 object: its header's address (HDF5 1.10), its token (1.12 on), as bytes.
+using ObjectIdentity = std::string;
+
 struct VisitedLink {
   std::string name;
   H5O_type_t type;
-  haddr_t address;
+  ObjectIdentity address;
 };
 
 // Every link, not every object: a pipe end's head is a hard link to its node's head dataset, one
 // object under two names, which H5Ovisit (and h5py's visititems) would report once.
 herr_t collectLink(hid_t root, const char* name, const H5L_info_t*, void* data) {
   std::vector<VisitedLink>& links = *static_cast<std::vector<VisitedLink>*>(data);
+#if H5_VERSION_GE(1, 12, 0)
+  H5O_info2_t info;
+  if (H5Oget_info_by_name3(root, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return -1;
+  const ObjectIdentity identity(reinterpret_cast<const char*>(&info.token), sizeof(info.token));
+#else
   H5O_info_t info;
   if (H5Oget_info_by_name2(root, name, &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0) return -1;
-  links.push_back({name, info.type, info.addr});
+  const ObjectIdentity identity(reinterpret_cast<const char*>(&info.addr), sizeof(info.addr));
+#endif
+  links.push_back({name, info.type, identity});
   return 0;
 }
 
@@ -187,9 +197,24 @@ TEST(StreamedResults, InlineValveSeriesStreamLikeTheOthers) {
 // A pipe end's head equals the head of the node it meets (for the downstream side of an inline valve,
 // the valve's downstream head) at every step, so results.h5 stores it once: /pipes/<pipe>/head_start
 // and head_end are hard links to that dataset, and every other series is a dataset of its own.
+void expectPipeEndHeadsLinkedToTheirSources(const NetworkDefinition& network, bool downstreamEndsAtValve);
+
+// Both orientations of the pipe downstream of the valve: as shipped it starts at the valve; reversed
+// (from the lower reservoir to the valve, its flow negative) it ends there.
 TEST(StreamedResults, PipeEndHeadsAreHardLinksToTheHeadsTheyEqual) {
+  const NetworkDefinition shipped = loadNetworkFile(testing::sourcePath("networks/inline_valve.yaml"));
+  NetworkDefinition reversed = shipped;
+  for (PipeDefinition& pipe : reversed.pipes) {
+    if (pipe.name == "downstream") std::swap(pipe.startNode, pipe.endNode);
+  }
+  for (const NetworkDefinition* network : {&shipped, static_cast<const NetworkDefinition*>(&reversed)}) {
+    SCOPED_TRACE(network == &shipped ? "as shipped" : "downstream pipe reversed");
+    expectPipeEndHeadsLinkedToTheirSources(*network, network == &reversed);
+  }
+}
+
+void expectPipeEndHeadsLinkedToTheirSources(const NetworkDefinition& network, bool downstreamEndsAtValve) {
   const fs::path directory = scratchDirectory("links");
-  const NetworkDefinition network = loadNetworkFile(testing::sourcePath("networks/inline_valve.yaml"));
   Simulation inMemory(network), streamed(network);
   writeBothWays(directory, inMemory, streamed);
   const FileContents contents = readContents(directory / "streamed" / "results.h5");
@@ -198,9 +223,10 @@ TEST(StreamedResults, PipeEndHeadsAreHardLinksToTheHeadsTheyEqual) {
   const Recording& recording = inMemory.recording();
   ASSERT_EQ(recording.inlineValves.size(), 1U);
   const Recording::InlineValve& valve = recording.inlineValves[0];
+  ASSERT_EQ(valve.downstreamEndsAtValve, downstreamEndsAtValve);
   const std::string valveName = network.nodes[valve.node].name;
   auto address = [&](const std::string& path) { return contents.datasets.at(path).address; };
-  std::set<haddr_t> distinct;
+  std::set<std::string> distinct;
   for (const auto& [name, dataset] : contents.datasets) {
     if (name.find("/profile/") == std::string::npos && name.find("/envelope/") == std::string::npos) distinct.insert(dataset.address);
   }
@@ -346,6 +372,42 @@ TEST(StreamedResults, FileCreatedAlongsideTheRunIsTheFileCreatedBeforeIt) {
   EXPECT_GT(bytes[0].size(), 100000u);
   EXPECT_TRUE(bytes[0] == bytes[1]) << "the file created alongside the run differs from the one created before it";
   EXPECT_TRUE(bytes[0] == bytes[2]) << "the file created alongside a run on every hardware thread differs";
+  fs::remove_all(directory);
+}
+
+// `surge run` starts the outputs from the network, before its Simulation is set up, so that the file
+// is made while the steady state is solved; attach() then hands the simulation over. Same bytes as
+// outputs made from the simulation, on either kind of file work; nothing left when no simulation is
+// attached, or a simulation of another network is refused.
+TEST(StreamedResults, OutputsStartedBeforeTheSimulationWriteTheSameFile) {
+  const NetworkDefinition grid = gridOf(0.2);
+  const fs::path directory = scratchDirectory("before");
+  Simulation reference(grid);
+  const std::string expected = streamedFileBytes(reference, directory / "reference");
+  for (const FileWork work : {FileWork::alongside, FileWork::onRunThread}) {
+    const fs::path out = directory / (work == FileWork::alongside ? "alongside" : "on_run_thread");
+    StreamedRunOutputs outputs(grid, out.string(), work);
+    Simulation simulation(grid);
+    outputs.attach(simulation);
+    simulation.run();
+    outputs.commit();
+    std::ifstream file(out / "results.h5", std::ios::binary);
+    const std::string bytes{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+    EXPECT_GT(bytes.size(), 100000u);
+    EXPECT_TRUE(bytes == expected) << "the file started before the simulation differs";
+    const std::vector<std::pair<std::string, double>>& stages = simulation.stageSeconds();
+    EXPECT_TRUE(std::any_of(stages.begin(), stages.end(), [](const auto& stage) { return stage.first == "results_file_create"; }));
+  }
+  {
+    StreamedRunOutputs abandoned(grid, (directory / "abandoned").string());
+  }
+  EXPECT_FALSE(fs::exists(directory / "abandoned"));
+  {
+    StreamedRunOutputs outputs(grid, (directory / "other").string());
+    Simulation other(referenceRigWithProfile(0.02));
+    EXPECT_THROW(outputs.attach(other), std::logic_error);
+  }
+  EXPECT_FALSE(fs::exists(directory / "other"));
   fs::remove_all(directory);
 }
 
