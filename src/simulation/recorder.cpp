@@ -298,6 +298,7 @@ void Recorder::record(long step, double time, const std::vector<double>& nodeHea
   prepare(step);
   recordNodes(step, time, nodeHead, 0, static_cast<int>(nodeHead.size()));
   recordPipes(step, time, segments, 0, static_cast<int>(segments.size()));
+  recordPipeEndsOf(step, segments, 0, static_cast<int>(segments.size()));
   finishStep(step, time, segments);
 }
 
@@ -345,9 +346,26 @@ void Recorder::recordPipes(long step, double time, const std::vector<std::unique
       std::memcpy(buffer.flow.data() + profileRows_ * points, segment.flows().data(), points * sizeof(double));
     }
   }
+}
+
+void Recorder::recordPipeEnds(long step, const EndState* endStates, int begin, int end) {
   if (!samplesNow(step)) return;
-  // The end flows; the end heads are the nodes' (columnOfSeries_).
+  // The end flows, from the node solves that set them (each segment's end flows are −inflow at its
+  // start and inflow at its end, as it stores them); the end heads are the nodes' (columnOfSeries_).
+  // One contiguous pass over the solves' results: reading them from 10 000 segments was a virtual
+  // call and two scattered loads per pipe.
   const std::size_t first = firstPipeColumn() + 2 * static_cast<std::size_t>(begin);  // pipe `begin`'s first column
+  double* row = stagedRow() + first;
+  for (int p = begin; p < end; ++p, row += 2) {
+    row[0] = -endStates[2 * p].inflow;
+    row[1] = endStates[2 * p + 1].inflow;
+  }
+  if (completesStagedRows()) moveStagedRows(first, first + 2 * static_cast<std::size_t>(end - begin));
+}
+
+void Recorder::recordPipeEndsOf(long step, const std::vector<std::unique_ptr<PipeSegment>>& segments, int begin, int end) {
+  if (!samplesNow(step)) return;
+  const std::size_t first = firstPipeColumn() + 2 * static_cast<std::size_t>(begin);
   double* row = stagedRow() + first;
   for (int p = begin; p < end; ++p, row += 2) {
     const std::vector<double>& flows = segments[p]->flows();  // one virtual call, not two

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "segment/pipe_segment.hpp"
+#include "surge/end_relation.hpp"
 #include "surge/recording_sink.hpp"
 #include "surge/simulation.hpp"
 
@@ -50,8 +51,9 @@ class Recorder {
   // as they fill; the last, partial one by flush() or recording(), after the stepping.
   void record(long step, double time, const std::vector<double>& nodeHead,
               const std::vector<std::unique_ptr<PipeSegment>>& segments);
-  // record() in parts, for the threaded stepping (docs/performance.md §Threads); record() is
-  // prepare, recordNodes over all nodes, recordPipes over all pipes and finishStep, in that order.
+  // record() in parts, for the stepping (docs/performance.md §Threads); record() is prepare,
+  // recordNodes over all nodes, recordPipes and the pipe ends (from the segments) over all pipes,
+  // and finishStep, in that order; a step takes its pipe ends from its node solves (recordPipeEnds).
   // prepare: one thread, before any part of the step (hands a full block on when the step's row
   // needs its space). recordNodes, recordPipes: any threads at once on disjoint ranges (extremes,
   // envelopes, the step's row of each node and pipe); a thread that calls recordPipes for a step
@@ -62,6 +64,11 @@ class Recorder {
   void prepare(long step);
   void recordNodes(long step, double time, const std::vector<double>& nodeHead, int begin, int end);
   void recordPipes(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments, int begin, int end);
+  // The step's end flows of pipes [begin, end) from the node solves' end states (EndState per pipe
+  // end, 2·pipe and 2·pipe + 1: each segment's start flow is −inflow and its end flow inflow, bit
+  // for bit), after those pipes advanced; the same rules as recordPipes (any threads at once on
+  // disjoint ranges, recordNodes after it before the step's barrier).
+  void recordPipeEnds(long step, const EndState* endStates, int begin, int end);
   void finishStep(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments);
   // Lets each segment that can keep its pipe's envelope inside its own step (PipeSegment::
   // trackEnvelope); the others are updated by recordPipes. Call after recording step 0.
@@ -134,6 +141,8 @@ class Recorder {
   void moveStagedRows(std::size_t begin, std::size_t end);  // columns [begin, end) of the group this row completes
   void moveStagedRows(std::size_t begin, std::size_t end, std::size_t firstRow, std::size_t endRow);
   void moveUnfinishedStagedRows();
+  // recordPipeEnds from the segments' own end flows (step 0, before any node solve).
+  void recordPipeEndsOf(long step, const std::vector<std::unique_ptr<PipeSegment>>& segments, int begin, int end);
   bool finished_ = false;  // the last step has been recorded
   struct ProfileBuffer {
     std::vector<double> time, head, flow;  // [row], [row][point], [row][point]

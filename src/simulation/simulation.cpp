@@ -418,7 +418,8 @@ struct Simulation::Impl {
   // The pipe stage, in one pass per pipe while its data is in cache: advance the interior, apply the
   // pipe's pre-smoothing windows (in their listed order), measure it for the mass balance, form its
   // end relations for the next step's node solves (they depend only on its new state), and record
-  // it (envelope, profile, its four end series). `newStep` is the new time level; `presmoothing` is
+  // it (envelope, profile); then the range's end flows, in one pass over the node solves' end
+  // states (the end heads are the nodes'). `newStep` is the new time level; `presmoothing` is
   // ordered by pipe (partitionWork).
   void advancePipes(IndexRange pipes, long newStep, bool evaluate) {
     const double time = newStep * plan.dt;
@@ -435,6 +436,7 @@ struct Simulation::Impl {
       relations[2 * p + 1] = segment.endRelation();
       recorder->recordPipes(newStep, time, segments, p, p + 1);
     }
+    recorder->recordPipeEnds(newStep, endStates.data(), pipes.begin, pipes.end);
   }
 
   // One step on one thread, the stages in the order of the file's header: the recorder's parts as

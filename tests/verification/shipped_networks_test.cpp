@@ -110,6 +110,42 @@ TEST_P(ShippedNetwork, PipeEndHeadsAreTheirNodesHeadsAtEveryStep) {
   }
 }
 
+// The recorded pipe-end flows are taken from the node solves' end states (Recorder::recordPipeEnds),
+// not from the segments: they must be the segments' own end flows, bit for bit, at t = 0 and after
+// every step, on both solvers. Sampled at every step, 300 steps or the whole run.
+TEST_P(ShippedNetwork, RecordedPipeEndFlowsAreTheSegmentsEndFlowsAtEveryStep) {
+  const NetworkDefinition shipped = loadNetworkFile(GetParam());
+  for (SolverKind solver : {SolverKind::moc, SolverKind::sph}) {
+    NetworkDefinition network = shipped;
+    RunOverrides overrides;
+    overrides.solver = solver;
+    overrides.samplingInterval = 1e-9;
+    applyOverrides(network, overrides);
+    Simulation simulation(std::move(network));
+    const std::size_t pipes = simulation.network().pipes.size();
+    const long steps = std::min<long>(300, simulation.plan().steps);
+    std::vector<std::vector<double>> starts(pipes), ends(pipes);  // [pipe][step]
+    for (long n = 0; n <= steps; ++n) {
+      if (n > 0) simulation.step();
+      for (std::size_t p = 0; p < pipes; ++p) {
+        starts[p].push_back(simulation.pipeFlows(static_cast<int>(p)).front());
+        ends[p].push_back(simulation.pipeFlows(static_cast<int>(p)).back());
+      }
+    }
+    const Recording& recording = simulation.recording();
+    for (std::size_t p = 0; p < pipes; ++p) {
+      const Recording::PipeEnds& recorded = recording.pipeEnds[p];
+      ASSERT_EQ(recorded.flowStart.size(), starts[p].size()) << solverName(solver) << ", pipe " << p;
+      for (std::size_t n = 0; n < starts[p].size(); ++n) {
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(recorded.flowStart[n]), std::bit_cast<std::uint64_t>(starts[p][n]))
+            << solverName(solver) << ", pipe " << simulation.network().pipes[p].name << " start, step " << n;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(recorded.flowEnd[n]), std::bit_cast<std::uint64_t>(ends[p][n]))
+            << solverName(solver) << ", pipe " << simulation.network().pipes[p].name << " end, step " << n;
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Networks, ShippedNetwork, ::testing::ValuesIn(testing::shippedNetworkFiles()),
                          testing::networkTestName);
 
