@@ -8,7 +8,10 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <vector>
 #include <filesystem>
 
 #include "surge/loader.hpp"
@@ -88,6 +91,28 @@ void referenceRunOutput(benchmark::State& state) {
   state.SetLabel(kModeNames[state.range(0)]);
 }
 BENCHMARK(referenceRunOutput)->Name("BM_ReferenceRunOutput")->DenseRange(0, 6)->ArgName("output")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The floor of any full history: one step of the rig's pipe (head and flow at 762 points, 12 KB,
+// in L1) copied into the next row of a 1 GiB buffer already in memory, as a recorder would have to
+// do at every step, with nothing else. bytes_per_second is one core's write bandwidth to memory
+// here; the MOC kernel produces those 16 bytes per point in 0.44–0.47 ns (34 GB/s), so a full
+// history costs at least the ratio (docs/performance.md, Not there yet).
+void fullHistoryRowCopy(benchmark::State& state) {
+  constexpr std::size_t kRow = 2 * 762;  // doubles per step
+  const std::size_t rows = (std::size_t{1} << 30) / (kRow * sizeof(double));
+  std::vector<double> history(rows * kRow, 1.0);  // touched once, before the timing
+  const std::vector<double> level(kRow, 2.0);
+  std::size_t row = 0;
+  for (auto _ : state) {
+    std::memcpy(history.data() + row * kRow, level.data(), kRow * sizeof(double));
+    benchmark::ClobberMemory();
+    row = row + 1 == rows ? 0 : row + 1;
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * kRow * sizeof(double)));
+  state.counters["ns_per_point"] = benchmark::Counter(static_cast<double>(state.iterations()) * (kRow / 2),
+                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(fullHistoryRowCopy)->Name("BM_FullHistoryRowCopy");
 
 }  // namespace
 }  // namespace surge
