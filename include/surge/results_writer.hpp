@@ -33,14 +33,15 @@ void writeRunOutputs(const Simulation& simulation, const std::string& directory)
 // datasets before the first step.
 // Destroyed without commit() (a NumericalFailure, any exception), it removes the temporary files,
 // and DIR itself when it created it, so no partial or corrupt output is left behind. Must be
-// created before the first step; `simulation` must outlive it (its destructor may wait for the
-// file's thread, which reads the simulation).
+// created (or attached) before the first step, and must outlive the simulation's steps, which hand
+// it their blocks; the file's thread reads only the outputs' own copies (of the network, or the
+// simulation's network when made from the simulation, which must then outlive the outputs).
 // It can also be started from the network alone, before its Simulation is set up (what `surge run`
 // does): the file is then made while the simulation solves its steady state and builds its
 // segments (0.3 s of a 10 226-pipe network), and attach() hands it the simulation before its first
-// step. A network the time-step plan rejects throws InputError before anything is written. Throws OutputError, also from a block handed on or
-// from commit() when the work on the file's thread failed (e.g. a full disk): the next block after
-// the failure, or the commit, reports it.
+// step. A network the time-step plan rejects throws InputError before anything is written.
+// Throws OutputError, also from a block handed on or from commit() when the work on the file's
+// thread failed (e.g. a full disk): the next block after the failure, or the commit, reports it.
 enum class FileWork { alongside, onRunThread };
 
 class StreamedRunOutputs final : public RecordingSink {
@@ -48,9 +49,10 @@ class StreamedRunOutputs final : public RecordingSink {
   StreamedRunOutputs(Simulation& simulation, const std::string& directory, FileWork work = FileWork::alongside);
   // Starts the outputs of a run of `network` (copied); attach its Simulation before the first step.
   StreamedRunOutputs(const NetworkDefinition& network, const std::string& directory, FileWork work = FileWork::alongside);
-  // The simulation of the network the outputs were started for, before its first step; it must
-  // outlive the outputs. Throws std::logic_error for a simulation of another network, or when one is
-  // attached already (OutputError as the constructor's).
+  // The simulation of the network the outputs were started for, before its first step: from then
+  // on it streams its recording here. Throws std::logic_error, and leaves the simulation as it was,
+  // for a simulation of another network (other nodes, pipes, probes, profiles, envelopes, strides or
+  // planned rows) or when one is attached already.
   void attach(Simulation& simulation);
   ~StreamedRunOutputs() override;
   StreamedRunOutputs(const StreamedRunOutputs&) = delete;

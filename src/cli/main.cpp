@@ -20,6 +20,7 @@ constexpr int kExitBadInput = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitNumerical = 3;
 constexpr int kExitOutput = 4;
+constexpr int kExitInternal = 5;
 
 const char* kDescription =
     "surge: hydraulic transients (water hammer) in pipe networks.\n"
@@ -185,6 +186,11 @@ int runCommandLine(int argc, char** argv) {
   } catch (const surge::OutputError& error) {
     std::cerr << "surge: error: " << error.what() << "\n";
     return kExitOutput;
+  } catch (const std::exception& error) {
+    // Out of memory, no thread to be had, a broken invariant: caught so that the outputs started
+    // above are removed as the stack unwinds (an uncaught exception need not unwind it).
+    std::cerr << "surge: internal error: " << error.what() << "\n";
+    return kExitInternal;
   }
   return 0;
 }

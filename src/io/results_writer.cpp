@@ -216,25 +216,62 @@ void StreamedRunOutputs::start(FileWork work) {
   }
 }
 
+namespace {
+
+// Whether `a` and `b` record the same series in the same places, blocks and files: what results.h5
+// was made from (names, ends and kinds of nodes and pipes; probes, profiles, envelopes, inline
+// valves; strides, rows per block and planned rows).
+bool sameRecordedLayout(const NetworkDefinition& networkA, const Recording& a, const NetworkDefinition& networkB,
+                        const Recording& b) {
+  if (networkA.nodes.size() != networkB.nodes.size() || networkA.pipes.size() != networkB.pipes.size()) return false;
+  for (std::size_t n = 0; n < networkA.nodes.size(); ++n) {
+    if (networkA.nodes[n].name != networkB.nodes[n].name || networkA.nodes[n].kind != networkB.nodes[n].kind) return false;
+  }
+  for (std::size_t p = 0; p < networkA.pipes.size(); ++p) {
+    const PipeDefinition &x = networkA.pipes[p], &y = networkB.pipes[p];
+    if (x.name != y.name || x.startNode != y.startNode || x.endNode != y.endNode) return false;
+  }
+  if (a.sampleStride != b.sampleStride || a.sampleRowsPerBlock != b.sampleRowsPerBlock ||
+      a.profileRowsPerBlock != b.profileRowsPerBlock || a.plannedSamples != b.plannedSamples ||
+      a.plannedProfileRows != b.plannedProfileRows || a.probes.size() != b.probes.size() ||
+      a.profiles.size() != b.profiles.size() || a.envelopes.size() != b.envelopes.size() ||
+      a.inlineValves.size() != b.inlineValves.size()) {
+    return false;
+  }
+  for (std::size_t k = 0; k < a.probes.size(); ++k) {
+    const Recording::Probe &x = a.probes[k], &y = b.probes[k];
+    if (x.name != y.name || x.pipe != y.pipe || x.point != y.point || x.position != y.position) return false;
+  }
+  for (std::size_t k = 0; k < a.profiles.size(); ++k) {
+    const Recording::Profile &x = a.profiles[k], &y = b.profiles[k];
+    if (x.pipe != y.pipe || x.stride != y.stride || x.position != y.position) return false;
+  }
+  for (std::size_t k = 0; k < a.envelopes.size(); ++k) {
+    if (a.envelopes[k].pipe != b.envelopes[k].pipe || a.envelopes[k].position != b.envelopes[k].position) return false;
+  }
+  for (std::size_t k = 0; k < a.inlineValves.size(); ++k) {
+    const Recording::InlineValve &x = a.inlineValves[k], &y = b.inlineValves[k];
+    if (x.node != y.node || x.upstreamPipe != y.upstreamPipe || x.downstreamPipe != y.downstreamPipe ||
+        x.upstreamEndsAtValve != y.upstreamEndsAtValve || x.downstreamEndsAtValve != y.downstreamEndsAtValve) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 void StreamedRunOutputs::attach(Simulation& simulation) {
   State& state = *state_;
   if (state.simulation) throw std::logic_error("StreamedRunOutputs::attach: a simulation is attached already");
-  const Recording& layout = state.layout;
-  // The simulation's recording must be the one the file was made for (the same network).
+  // Every check before the simulation streams here: a refused simulation keeps its own recording.
   if (simulation.plan().steps != state.plannedSteps || simulation.plan().dt != state.timeStep ||
-      simulation.network().nodes.size() != state.network->nodes.size() ||
-      simulation.network().pipes.size() != state.network->pipes.size()) {
+      !sameRecordedLayout(simulation.network(), recordingLayout(simulation.network(), simulation.plan()), *state.network,
+                          state.layout)) {
     throw std::logic_error("StreamedRunOutputs::attach: the simulation is not of the network the outputs were started for");
   }
   try {
-    // Streaming first, so that reading the layout below hands no rows to memory on the way.
     simulation.streamRecordingTo(*this);
-    const Recording& recording = simulation.recording();
-    if (recording.plannedSamples != layout.plannedSamples || recording.plannedProfileRows != layout.plannedProfileRows ||
-        recording.sampleRowsPerBlock != layout.sampleRowsPerBlock || recording.probes.size() != layout.probes.size() ||
-        recording.profiles.size() != layout.profiles.size() || recording.inlineValves.size() != layout.inlineValves.size()) {
-      throw std::logic_error("StreamedRunOutputs::attach: the simulation records other series than the file was made for");
-    }
   } catch (...) {
     state_->discard();
     throw;
@@ -246,8 +283,9 @@ StreamedRunOutputs::~StreamedRunOutputs() {
   if (!state_->committed) state_->discard();
 }
 
-// A block handed on is valid only during the call (recording_sink.hpp): for the file's thread it is
-// copied, its series packed (rowCapacity = rows, a column each), into memory the task owns.
+// A block handed on is valid only during the call (recording_sink.hpp): for the file's thread its
+// stored columns are copied, packed (rowCapacity = rows), with its map from series to column, into
+// memory the task owns.
 void StreamedRunOutputs::appendSamples(const SampleBlock& block) {
   reportingOutputErrors(state_->paths, [&] {
     State& state = *state_;

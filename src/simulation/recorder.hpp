@@ -55,10 +55,10 @@ class Recorder {
   // recordNodes over all nodes, recordPipes and the pipe ends (from the segments) over all pipes,
   // and finishStep, in that order; a step takes its pipe ends from its node solves (recordPipeEnds).
   // prepare: one thread, before any part of the step (hands a full block on when the step's row
-  // needs its space). recordNodes, recordPipes: any threads at once on disjoint ranges (extremes,
-  // envelopes, the step's row of each node and pipe); a thread that calls recordPipes for a step
-  // calls recordNodes (its range may be empty) after it and before the step's barrier, since that
-  // fences the rows recordPipes streamed (below). finishStep: one thread, after all parts (the
+  // needs its space). recordNodes, recordPipes, recordPipeEnds: any threads at once on disjoint
+  // ranges (extremes, envelopes, profiles; the step's row of each node and pipe); a thread that
+  // calls recordPipeEnds for a step calls recordNodes (its range may be empty) after it and before
+  // the step's barrier, since that fences the rows recordPipeEnds streamed (below). finishStep: one thread, after all parts (the
   // time, probes and inline valves; counts the row). A step whose finishStep is not called (the run
   // stopped) is not in the series; its values may be in the extremes and envelopes.
   void prepare(long step);
@@ -121,7 +121,7 @@ class Recorder {
   // A sample row is written whole into stage_, [row % kStagedRows][column], and every kStagedRows
   // rows each column's values move into its column of samples_ together: a row written straight
   // into the columns touched one cache line per column, 26 000 a step on a 10 000-pipe network.
-  // Each part of a step moves the columns it wrote (recordNodes, recordPipes, finishStep), so the
+  // Each part of a step moves the columns it wrote (recordNodes, recordPipeEnds, finishStep), so the
   // threaded stepping moves them in parallel; a flush first moves the rows of a group it cuts short.
   //
   // When the block is far larger than any cache (streamsColumns_), a whole group is written to each

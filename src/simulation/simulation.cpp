@@ -484,8 +484,8 @@ struct Simulation::Impl {
       pool->barrier();
       const bool evaluate = balanceEvaluatedAt(newStep);
       advancePipes(block.pipes, newStep, evaluate);
-      // Recording of this worker's share of the nodes (its pipes were recorded as each was
-      // advanced) and the failure scan of its nodes and pipes: they read the new state only,
+      // Recording of this worker's share of the nodes (its pipes were recorded in advancePipes)
+      // and the failure scan of its nodes and pipes: they read the new state only,
       // which no worker writes before the next barrier.
       recorder->recordNodes(newStep, time, nodeHead, block.recordedNodes.begin, block.recordedNodes.end);
       suspects[worker].suspect = failsFastScan(block, newStep);

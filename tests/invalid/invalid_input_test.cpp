@@ -481,6 +481,19 @@ TEST(InvalidInputCommandLine, NonPositiveSamplingIntervalIsAUsageError) {
   }
 }
 
+// A network that loads but cannot be set up (here its steady state: the inline valve would need
+// flow uphill) fails after `surge run` has started results.h5 on its own thread: exit 1 with the
+// error, and neither the file nor the directory it created is left.
+TEST(InvalidInputCommandLine, RunOfANetworkThatCannotBeSetUpExitsOneAndLeavesNothing) {
+  const TemporaryDirectory parent("run_setup");
+  const fs::path out = parent.path() / "out";
+  const std::string path = casePath("inline_valve_flow_uphill.yaml");
+  const CommandResult result = runSurge("run " + quoted(path) + " --quiet --out " + quoted(out.string()));
+  EXPECT_EQ(result.exitStatus, 1) << result.standardError;
+  EXPECT_NE(result.standardError.find(path + ":8:5: error: inline valve 'valve'"), std::string::npos) << result.standardError;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(InvalidInputCommandLine, RunOfABadFileDoesNotCreateTheOutputDirectory) {
   const TemporaryDirectory parent("run_parent");
   const fs::path out = parent.path() / "out";

@@ -408,6 +408,18 @@ TEST(StreamedResults, OutputsStartedBeforeTheSimulationWriteTheSameFile) {
     EXPECT_THROW(outputs.attach(other), std::logic_error);
   }
   EXPECT_FALSE(fs::exists(directory / "other"));
+  // The same counts, one pipe the other way round: its ends' heads would link to the wrong nodes.
+  // Refused before the simulation streams anywhere, so it still records in memory.
+  NetworkDefinition reversed = grid;
+  std::swap(reversed.pipes[3].startNode, reversed.pipes[3].endNode);
+  {
+    StreamedRunOutputs outputs(grid, (directory / "reversed").string());
+    Simulation other(reversed);
+    EXPECT_THROW(outputs.attach(other), std::logic_error);
+    other.run();
+    EXPECT_EQ(other.recording().time.size(), other.recording().plannedSamples);
+  }
+  EXPECT_FALSE(fs::exists(directory / "reversed"));
   fs::remove_all(directory);
 }
 
