@@ -112,15 +112,24 @@ TEST_P(ShippedNetwork, PipeEndHeadsAreTheirNodesHeadsAtEveryStep) {
 
 // The recorded pipe-end flows are taken from the node solves' end states (Recorder::recordPipeEnds),
 // not from the segments: they must be the segments' own end flows, bit for bit, at t = 0 and after
-// every step, on both solvers. Sampled at every step, 300 steps or the whole run.
+// every step, on both solvers (SPH with its default symplectic Euler and with SSP-RK3, whose stages
+// set the end particles too). Sampled at every step, 300 steps or the whole run.
 TEST_P(ShippedNetwork, RecordedPipeEndFlowsAreTheSegmentsEndFlowsAtEveryStep) {
   const NetworkDefinition shipped = loadNetworkFile(GetParam());
-  for (SolverKind solver : {SolverKind::moc, SolverKind::sph}) {
+  for (int configuration = 0; configuration < 3; ++configuration) {
+    const SolverKind solver = configuration == 0 ? SolverKind::moc : SolverKind::sph;
     NetworkDefinition network = shipped;
     RunOverrides overrides;
     overrides.solver = solver;
     overrides.samplingInterval = 1e-9;
     applyOverrides(network, overrides);
+    if (configuration == 2) {
+      network.defaultSph.integrator = SphIntegrator::ssp_rk3;
+      for (PipeDefinition& pipe : network.pipes) {
+        if (pipe.sph) pipe.sph->integrator = SphIntegrator::ssp_rk3;
+      }
+    }
+    SCOPED_TRACE(configuration == 2 ? "sph, ssp_rk3" : solverName(solver));
     Simulation simulation(std::move(network));
     const std::size_t pipes = simulation.network().pipes.size();
     const long steps = std::min<long>(300, simulation.plan().steps);
