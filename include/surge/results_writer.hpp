@@ -63,7 +63,7 @@ class StreamedRunOutputs final : public RecordingSink {
   void appendProfile(const ProfileBlock& block) override;
 
  private:
-  void start(FileWork work);
+  void start(const TimeStepPlan& plan, FileWork work);  // of the outputs' network
   struct State;
   std::unique_ptr<State> state_;
 };

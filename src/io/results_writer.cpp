@@ -155,21 +155,20 @@ struct StreamedRunOutputs::State {
 StreamedRunOutputs::StreamedRunOutputs(const NetworkDefinition& network, const std::string& directory, FileWork work)
     : state_(new State{std::make_shared<const NetworkDefinition>(network), 0.0, 0, {}, nullptr, fs::path(directory),
                        OutputPaths(fs::path(directory))}) {
-  start(work);
+  // The plan first: a network it rejects (InputError) leaves the disk untouched.
+  start(planTimeSteps(network), work);
 }
 
 StreamedRunOutputs::StreamedRunOutputs(Simulation& simulation, const std::string& directory, FileWork work)
     // The simulation's own network (it outlives the outputs), not a copy.
     : state_(new State{std::shared_ptr<const NetworkDefinition>(std::shared_ptr<const NetworkDefinition>(), &simulation.network()),
                        0.0, 0, {}, nullptr, fs::path(directory), OutputPaths(fs::path(directory))}) {
-  start(work);
+  start(simulation.plan(), work);
   attach(simulation);
 }
 
-void StreamedRunOutputs::start(FileWork work) {
+void StreamedRunOutputs::start(const TimeStepPlan& plan, FileWork work) {
   State& state = *state_;
-  // The plan and the layout first: a network they reject (InputError) leaves the disk untouched.
-  const TimeStepPlan plan = planTimeSteps(*state.network);
   state.timeStep = plan.dt;
   state.plannedSteps = plan.steps;
   state.layout = recordingLayout(*state.network, plan);

@@ -68,7 +68,23 @@ SphSegment::SphSegment(const SphSegmentParameters& parameters, std::unique_ptr<U
     stageFlow_ = stage2Flow_ = flow_;
   }
   if (p.steadyFriction.kind == SteadyFrictionKind::quasi) stageImpedance_.assign(n + 1, 0.0);
-  // The interior momentum loop of each kind of stage, chosen once (segment/sph_momentum_interior.hpp).
+  // The interior momentum loop of each kind of stage, chosen once, and its constants
+  // (segment/sph_momentum_interior.hpp; the stage sets a and b).
+  if (K == kDefaultHalfWidth) {
+    const double* w = stencils_.gradientRow(K);
+    SphMomentumCoefficients& c = interiorCoefficients_;
+    c.w1 = w[K + 1];
+    c.w2 = w[K + 2];
+    c.linear1 = viscosityLinear_[1];
+    c.linear2 = viscosityLinear_[2];
+    c.quadratic1 = viscosityQuadratic_[1];
+    c.quadratic2 = viscosityQuadratic_[2];
+    c.momentumRate = momentumRate_;
+    c.unsteadyRate = unsteadyRate_;
+    c.frictionFactor = frictionFactor_;
+    c.frictionQuadratic = p.steadyFriction.frozen.quadratic;  // used by the frozen law only
+    c.frictionLinear = p.steadyFriction.frozen.linear;
+  }
   const bool unsteady = unsteadyFriction_ != nullptr, quadratic = p.settings.beta != 0.0;
   const bool explicitAvx512 = sphExplicitAvx512Available();
   plainInterior_ = sphMomentumInterior(p.steadyFriction.kind, unsteady, true, quadratic, explicitAvx512);
@@ -192,25 +208,11 @@ void SphSegment::momentumStage(const Steady& steady, const double* H, const doub
   // antisymmetric (w_{−k} = −w_k, centre weight Σ of the others, zero in exact arithmetic), so
   // Σ_m w_m f_{i−K+m} = w_1 (f_{i+1} − f_{i−1}) + w_2 (f_{i+2} − f_{i−2}): two products, not five.
   if (K == kDefaultHalfWidth) {
-    const double* w = stencils_.gradientRow(K);
-    SphMomentumCoefficients c;
-    c.w1 = w[K + 1];
-    c.w2 = w[K + 2];
-    c.linear1 = vl[1];
-    c.linear2 = vl[2];
-    c.quadratic1 = vq[1];
-    c.quadratic2 = vq[2];
-    c.momentumRate = momentumRate_;
-    c.unsteadyRate = unsteadyRate_;
-    c.frictionFactor = frictionFactor_;
-    const double* F = nullptr;
-    if constexpr (std::is_same_v<Steady, FrozenSteadyFriction>) {
-      c.frictionQuadratic = steady.quadratic;
-      c.frictionLinear = steady.linear;
-    }
-    if constexpr (std::is_same_v<Steady, PointImpedance>) F = steady.values;
+    SphMomentumCoefficients c = interiorCoefficients_;
     c.a = a;
     c.b = b;
+    const double* F = nullptr;
+    if constexpr (std::is_same_v<Steady, PointImpedance>) F = steady.values;
     const bool plain = a == 0.0 && b == 1.0;
     (plain ? plainInterior_ : blendedInterior_)(c, K, n - K, J, F, H, Q, base, out);
   } else {

@@ -87,6 +87,7 @@ class SphSegment final : public PipeSegment {
   mutable std::vector<double> stageImpedance_;  // quasi-steady friction only: F at every particle, per stage
   // The interior momentum loop (K = 2) of a whole-step stage and of a blended one.
   SphMomentumInterior plainInterior_ = nullptr, blendedInterior_ = nullptr;
+  SphMomentumCoefficients interiorCoefficients_;  // K = 2 only
 };
 
 }  // namespace surge

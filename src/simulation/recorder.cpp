@@ -349,29 +349,30 @@ void Recorder::recordPipes(long step, double time, const std::vector<std::unique
 }
 
 void Recorder::recordPipeEnds(long step, const EndState* endStates, int begin, int end) {
-  if (!samplesNow(step)) return;
   // The end flows, from the node solves that set them (each segment's end flows are −inflow at its
   // start and inflow at its end, as it stores them); the end heads are the nodes' (columnOfSeries_).
   // One contiguous pass over the solves' results: reading them from 10 000 segments was a virtual
   // call and two scattered loads per pipe.
-  const std::size_t first = firstPipeColumn() + 2 * static_cast<std::size_t>(begin);  // pipe `begin`'s first column
-  double* row = stagedRow() + first;
-  for (int p = begin; p < end; ++p, row += 2) {
-    row[0] = -endStates[2 * p].inflow;
-    row[1] = endStates[2 * p + 1].inflow;
-  }
-  if (completesStagedRows()) moveStagedRows(first, first + 2 * static_cast<std::size_t>(end - begin));
+  writePipeEnds(step, begin, end, [endStates](int p, double* ends) {
+    ends[0] = -endStates[2 * p].inflow;
+    ends[1] = endStates[2 * p + 1].inflow;
+  });
 }
 
 void Recorder::recordPipeEndsOf(long step, const std::vector<std::unique_ptr<PipeSegment>>& segments, int begin, int end) {
-  if (!samplesNow(step)) return;
-  const std::size_t first = firstPipeColumn() + 2 * static_cast<std::size_t>(begin);
-  double* row = stagedRow() + first;
-  for (int p = begin; p < end; ++p, row += 2) {
+  writePipeEnds(step, begin, end, [&segments](int p, double* ends) {
     const std::vector<double>& flows = segments[p]->flows();  // one virtual call, not two
-    row[0] = flows.front();
-    row[1] = flows.back();
-  }
+    ends[0] = flows.front();
+    ends[1] = flows.back();
+  });
+}
+
+template <class EndFlows>
+void Recorder::writePipeEnds(long step, int begin, int end, EndFlows&& endFlows) {
+  if (!samplesNow(step)) return;
+  const std::size_t first = firstPipeColumn() + 2 * static_cast<std::size_t>(begin);  // pipe `begin`'s first column
+  double* row = stagedRow() + first;
+  for (int p = begin; p < end; ++p, row += 2) endFlows(p, row);
   if (completesStagedRows()) moveStagedRows(first, first + 2 * static_cast<std::size_t>(end - begin));
 }
 

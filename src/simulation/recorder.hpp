@@ -143,6 +143,10 @@ class Recorder {
   void moveUnfinishedStagedRows();
   // recordPipeEnds from the segments' own end flows (step 0, before any node solve).
   void recordPipeEndsOf(long step, const std::vector<std::unique_ptr<PipeSegment>>& segments, int begin, int end);
+  // Both: pipe p's flowStart and flowEnd, endFlows(p, their two places in the staged row), then the
+  // columns of a completed group moved.
+  template <class EndFlows>
+  void writePipeEnds(long step, int begin, int end, EndFlows&& endFlows);
   bool finished_ = false;  // the last step has been recorded
   struct ProfileBuffer {
     std::vector<double> time, head, flow;  // [row], [row][point], [row][point]
