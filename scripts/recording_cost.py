@@ -2,8 +2,9 @@
 """The cost of recording every node head and pipe end at every step on a network (issue #8, "output
 never dominates"): `surge run NETWORK --sampling-interval 1e-9` (below Δt: every step) against
 `--sampling-interval` longer than the run (series at the start and end only), alternating, with the
-stage times that the run writes to summary.json (`stage_wall_seconds`). Prints the minimum of each
-stage over the runs and the stepping's ratio. docs/performance.md quotes it for the 10 226-pipe grid:
+stage times that the run writes to summary.json (`stage_wall_seconds`), the process's wall time and
+the size of results.h5. Prints the minimum and the maximum of each over the runs and the stepping's
+ratio (of the minima). docs/performance.md quotes it for the 10 226-pipe grid:
 
     /usr/bin/python3 scripts/recording_cost.py --surge build/surge --duration 2 out/grid_72x72.yaml
 
@@ -15,8 +16,10 @@ import pathlib
 import subprocess
 import sys
 import tempfile
+import time
 
-STAGES = ("segments_and_nodes", "stepping", "results_file_finish")
+STAGES = ("segments_and_nodes", "results_file_create", "results_file_wait", "stepping", "results_file_finish")
+COLUMNS = STAGES + ("process_wall", "results_MB")
 
 
 def run_once(surge, network, duration, sampling, threads, directory):
@@ -24,9 +27,14 @@ def run_once(surge, network, duration, sampling, threads, directory):
                "--threads", str(threads)]
     if duration is not None:
         command += ["--duration", str(duration)]
+    start = time.perf_counter()
     subprocess.run(command, check=True)
+    wall = time.perf_counter() - start
     summary = json.loads((directory / "summary.json").read_text())
-    return summary["stage_wall_seconds"]
+    values = {stage: summary["stage_wall_seconds"][stage] for stage in STAGES}
+    values["process_wall"] = wall
+    values["results_MB"] = (directory / "results.h5").stat().st_size / 1e6
+    return values
 
 
 def main():
@@ -39,24 +47,27 @@ def main():
     args = parser.parse_args()
     binaries = args.surge or ["build/surge"]
     samplings = {"ends only": "1e9", "every step": "1e-9"}
-    best = {}  # (binary, sampling) -> {stage: minimum seconds}
+    best, worst = {}, {}  # (binary, sampling) -> {column: minimum / maximum}
     with tempfile.TemporaryDirectory(prefix="surge_recording_cost_") as temporary:
         directory = pathlib.Path(temporary) / "out"
         for _ in range(args.runs):
             for binary in binaries:
                 for name, sampling in samplings.items():
-                    stages = run_once(binary, args.network, args.duration, sampling, args.threads, directory)
-                    slot = best.setdefault((binary, name), {})
-                    for stage in STAGES:
-                        slot[stage] = min(slot.get(stage, float("inf")), stages[stage])
-    print(f"minimum of {args.runs} runs, wall seconds of summary.json's stages, {args.threads} thread(s)")
-    print(f"{'binary':30} {'sampling':11} " + " ".join(f"{stage:>19}" for stage in STAGES) + "  stepping ratio")
+                    values = run_once(binary, args.network, args.duration, sampling, args.threads, directory)
+                    low = best.setdefault((binary, name), {})
+                    high = worst.setdefault((binary, name), {})
+                    for column in COLUMNS:
+                        low[column] = min(low.get(column, float("inf")), values[column])
+                        high[column] = max(high.get(column, float("-inf")), values[column])
+    print(f"minimum–maximum of {args.runs} runs: wall seconds of summary.json's stages and of the process, "
+          f"results.h5 in MB; {args.threads} thread(s)")
+    print(f"{'binary':30} {'sampling':11} " + " ".join(f"{column:>19}" for column in COLUMNS) + "  stepping ratio")
     for binary in binaries:
         reference = best[(binary, "ends only")]["stepping"]
         for name in samplings:
-            row = best[(binary, name)]
-            cells = " ".join(f"{row[stage]:19.3f}" for stage in STAGES)
-            print(f"{binary:30} {name:11} {cells}  {row['stepping'] / reference:.2f}")
+            low, high = best[(binary, name)], worst[(binary, name)]
+            cells = " ".join(f"{f'{low[column]:.3f}–{high[column]:.3f}':>19}" for column in COLUMNS)
+            print(f"{binary:30} {name:11} {cells}  {low['stepping'] / reference:.2f}")
     return 0
 
 
