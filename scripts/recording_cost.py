@@ -3,8 +3,8 @@
 never dominates"): `surge run NETWORK --sampling-interval 1e-9` (below Δt: every step) against
 `--sampling-interval` longer than the run (series at the start and end only), alternating, with the
 stage times that the run writes to summary.json (`stage_wall_seconds`), the process's wall time and
-the size of results.h5. Prints the minimum and the maximum of each over the runs and the stepping's
-ratio (of the minima). docs/performance.md quotes it for the 10 226-pipe grid:
+the size of results.h5. Prints the minimum and the maximum of each over the runs, and the ratios of
+the minima of the stepping and of the process's wall time. docs/performance.md quotes it for the 10 226-pipe grid:
 
     /usr/bin/python3 scripts/recording_cost.py --surge build/surge --duration 2 out/grid_72x72.yaml
 
@@ -18,7 +18,7 @@ import sys
 import tempfile
 import time
 
-STAGES = ("segments_and_nodes", "results_file_create", "results_file_wait", "stepping", "results_file_finish")
+STAGES = ("segments_and_nodes", "results_file_attach", "results_file_create", "results_file_wait", "stepping", "results_file_finish")
 COLUMNS = STAGES + ("process_wall", "results_MB")
 
 
@@ -31,7 +31,8 @@ def run_once(surge, network, duration, sampling, threads, directory):
     subprocess.run(command, check=True)
     wall = time.perf_counter() - start
     summary = json.loads((directory / "summary.json").read_text())
-    values = {stage: summary["stage_wall_seconds"][stage] for stage in STAGES}
+    # A stage an older binary does not note (results_file_attach) counts as 0 s.
+    values = {stage: summary["stage_wall_seconds"].get(stage, 0.0) for stage in STAGES}
     values["process_wall"] = wall
     values["results_MB"] = (directory / "results.h5").stat().st_size / 1e6
     return values
@@ -61,13 +62,15 @@ def main():
                         high[column] = max(high.get(column, float("-inf")), values[column])
     print(f"minimum–maximum of {args.runs} runs: wall seconds of summary.json's stages and of the process, "
           f"results.h5 in MB; {args.threads} thread(s)")
-    print(f"{'binary':30} {'sampling':11} " + " ".join(f"{column:>19}" for column in COLUMNS) + "  stepping ratio")
+    print(f"{'binary':30} {'sampling':11} " + " ".join(f"{column:>19}" for column in COLUMNS) +
+          "  stepping ratio  process ratio")
     for binary in binaries:
-        reference = best[(binary, "ends only")]["stepping"]
+        reference = best[(binary, "ends only")]
         for name in samplings:
             low, high = best[(binary, name)], worst[(binary, name)]
             cells = " ".join(f"{f'{low[column]:.3f}–{high[column]:.3f}':>19}" for column in COLUMNS)
-            print(f"{binary:30} {name:11} {cells}  {low['stepping'] / reference:.2f}")
+            print(f"{binary:30} {name:11} {cells}  {low['stepping'] / reference['stepping']:14.2f}"
+                  f"  {low['process_wall'] / reference['process_wall']:13.2f}")
     return 0
 
 

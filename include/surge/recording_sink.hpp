@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
+#include <vector>
 
 namespace surge {
 
@@ -53,11 +55,32 @@ struct ProfileBlock {
   const double* flow = nullptr;
 };
 
+// The memory a block of samples lies in (SampleBlock::values and ::columns): owned by the recorder,
+// or by a sink that keeps the block after the call (RecordingSink::takeSamples) until it is written.
+struct SampleStorage {
+  std::vector<double> values;                               // SampleBlock::values: its first 64-byte line
+  std::shared_ptr<const std::vector<std::size_t>> columns;  // SampleBlock::columns, the same in every block
+};
+
 class RecordingSink {
  public:
   virtual ~RecordingSink() = default;
+  // `block` is valid only during the call.
   virtual void appendSamples(const SampleBlock& block) = 0;
   virtual void appendProfile(const ProfileBlock& block) = 0;
+  // The recorder hands its full blocks on through this, with the storage `block` lies in, and fills
+  // the storage returned next. The default reads the block during the call and returns the same
+  // storage. A sink that writes the block later (results.h5 on a thread of its own) keeps the storage
+  // meanwhile and returns another: one it has written, or null, for the recorder to make a second,
+  // when it holds no other. So at most two storages exist (double buffering: the run fills one while
+  // the other is written), and the call waits when the sink holds both.
+  virtual std::shared_ptr<SampleStorage> takeSamples(const SampleBlock& block, std::shared_ptr<SampleStorage> storage) {
+    appendSamples(block);
+    return storage;
+  }
+  // Whether takeSamples keeps blocks (and so may return null): the recorder of a run longer than
+  // one block then makes its second storage before the first step, not in the middle of the run.
+  virtual bool keepsSampleBlocks() const { return false; }
 };
 
 }  // namespace surge

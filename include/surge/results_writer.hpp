@@ -26,11 +26,12 @@ void writeRunOutputs(const Simulation& simulation, const std::string& directory)
 // the temporary name DIR/.results.h5.partial (checked writable before the first step), every
 // recorder block is appended as it fills, and commit() adds the envelopes, writes summary.json and
 // renames both. With FileWork::alongside (the default) the file's groups, datasets and attributes are
-// made, and its blocks written from copies, on a thread of its own while the run steps, also when
+// made, and its blocks written, on a thread of its own while the run steps, also when
 // every hardware thread steps (that work is serial and waits on HDF5 and the kernel; it fills the
 // time the stepping threads spend at their barriers: docs/performance.md §Threads). With
 // FileWork::onRunThread, or when no thread can be had, all of it is done on the run's thread, the
-// datasets before the first step.
+// datasets before the first step. The recorder's sample blocks are not copied: the file's thread
+// writes each from the recorder's storage while the run fills a second (RecordingSink::takeSamples).
 // Destroyed without commit() (a NumericalFailure, any exception), it removes the temporary files,
 // and DIR itself when it created it, so no partial or corrupt output is left behind. Must be
 // created (or attached) before the first step, and must outlive the simulation's steps, which hand
@@ -61,6 +62,11 @@ class StreamedRunOutputs final : public RecordingSink {
 
   void appendSamples(const SampleBlock& block) override;
   void appendProfile(const ProfileBlock& block) override;
+  // Alongside, the block is written from its own storage on the file's thread, and the recorder
+  // fills the other of two storages meanwhile (waiting only when that one is not written yet);
+  // otherwise it is written here, and the same storage comes back.
+  std::shared_ptr<SampleStorage> takeSamples(const SampleBlock& block, std::shared_ptr<SampleStorage> storage) override;
+  bool keepsSampleBlocks() const override;
 
  private:
   void start(const TimeStepPlan& plan, FileWork work);  // of the outputs' network

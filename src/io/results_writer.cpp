@@ -9,6 +9,9 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <condition_variable>
+#include <mutex>
+#include <vector>
 #include <cstring>
 #include <memory>
 #include <exception>
@@ -127,6 +130,14 @@ struct StreamedRunOutputs::State {
   fs::path createdDirectory{};
   std::unique_ptr<ResultsFile> file{};
   double creationSeconds = 0.0;  // written by whichever thread creates the file
+  // The sample storages the file's thread has handed back (takeSamples), and how many it holds in
+  // all, handed back or not; guarded by storageMutex. Declared before the thread, whose tasks hand
+  // their storages back here also when they are dropped unrun.
+  std::mutex storageMutex;
+  std::condition_variable storageHandedBack;
+  std::vector<std::shared_ptr<SampleStorage>> handedBackStorages;
+  std::size_t heldStorages = 0;
+  double storageWaitSeconds = 0.0;  // the run's time waiting for a storage, in s
   // The thread that creates the file and writes its blocks (FileWork::alongside); declared
   // after `file`, which its tasks use, so that it is stopped first.
   std::unique_ptr<FileThread> fileThread{};
@@ -138,6 +149,26 @@ struct StreamedRunOutputs::State {
     if (fileThread) fileThread->finish();
     return *file;
   }
+
+  // A storage of a block handed to the file's thread, which it holds until the task is done with
+  // it: run (written, or failed, the failure then surfacing at the next block or the commit) or
+  // dropped unrun after a failure. Then the storage is handed back, so that a run waiting for it
+  // never waits for ever. The task's copies share one.
+  class HeldStorage {
+   public:
+    HeldStorage(State& state, std::shared_ptr<SampleStorage> storage) : state_(state), storage_(std::move(storage)) {}
+    ~HeldStorage() {
+      std::lock_guard<std::mutex> lock(state_.storageMutex);
+      state_.handedBackStorages.push_back(std::move(storage_));
+      state_.storageHandedBack.notify_one();
+    }
+    HeldStorage(const HeldStorage&) = delete;
+    HeldStorage& operator=(const HeldStorage&) = delete;
+
+   private:
+    State& state_;
+    std::shared_ptr<SampleStorage> storage_;
+  };
 
   // Whether `bytes` of block go to the file's thread (as a copy) rather than being written here.
   bool copies(std::size_t bytes) const { return fileThread && bytes <= kQueuedCopiesLimitBytes; }
@@ -270,7 +301,9 @@ void StreamedRunOutputs::attach(Simulation& simulation) {
     throw std::logic_error("StreamedRunOutputs::attach: the simulation is not of the network the outputs were started for");
   }
   try {
+    Stopwatch attaching;  // the recorder's second block of series, for a run longer than one block
     simulation.streamRecordingTo(*this);
+    simulation.noteStageSeconds("results_file_attach", attaching.seconds());
   } catch (...) {
     state_->discard();
     throw;
@@ -316,6 +349,39 @@ void StreamedRunOutputs::appendSamples(const SampleBlock& block) {
   });
 }
 
+std::shared_ptr<SampleStorage> StreamedRunOutputs::takeSamples(const SampleBlock& block, std::shared_ptr<SampleStorage> storage) {
+  State& state = *state_;
+  if (!state.fileThread) {
+    appendSamples(block);
+    return storage;
+  }
+  {
+    std::lock_guard<std::mutex> lock(state.storageMutex);
+    ++state.heldStorages;
+  }
+  reportingOutputErrors(state.paths, [&] {
+    // Written from the recorder's own storage: no copy, and no bytes counted against the copies'
+    // limit (there are at most two storages). If submit throws, the held storage is handed back.
+    auto held = std::make_shared<State::HeldStorage>(state, std::move(storage));
+    state.fileThread->submit([&state, block, held] { state.file->appendSamples(block); }, 0);
+  });
+  // The storage to fill next: one handed back, or, when the file's thread holds only this block,
+  // none (the recorder makes its second); else the one it is writing, once written.
+  std::unique_lock<std::mutex> lock(state.storageMutex);
+  if (state.handedBackStorages.empty() && state.heldStorages == 1) return nullptr;
+  if (state.handedBackStorages.empty()) {
+    Stopwatch waiting;
+    state.storageHandedBack.wait(lock, [&state] { return !state.handedBackStorages.empty(); });
+    state.storageWaitSeconds += waiting.seconds();
+  }
+  std::shared_ptr<SampleStorage> next = std::move(state.handedBackStorages.back());
+  state.handedBackStorages.pop_back();
+  --state.heldStorages;
+  return next;
+}
+
+bool StreamedRunOutputs::keepsSampleBlocks() const { return state_->fileThread != nullptr; }
+
 void StreamedRunOutputs::appendProfile(const ProfileBlock& block) {
   reportingOutputErrors(state_->paths, [&] {
     State& state = *state_;
@@ -348,7 +414,8 @@ void StreamedRunOutputs::commit() {
     ResultsFile& file = state.fileWithEveryBlock();  // the file made, and the stepping's blocks written
     Simulation& simulation = *state.simulation;
     simulation.noteStageSeconds("results_file_create", state.creationSeconds);
-    simulation.noteStageSeconds("results_file_wait", state.fileThread ? state.fileThread->waitedSeconds() : 0.0);
+    simulation.noteStageSeconds("results_file_wait",
+                                (state.fileThread ? state.fileThread->waitedSeconds() : 0.0) + state.storageWaitSeconds);
     state.fileThread.reset();  // idle now (if there was one): the rest is written here
     Stopwatch stopwatch;
     file.finish(simulation.recording());  // recording() hands the last block on first

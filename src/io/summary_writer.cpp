@@ -102,7 +102,7 @@ std::string summaryJson(const Simulation& simulation) {
   // In the order a `surge run` goes through them (loading is noted after the set-up it precedes),
   // then any others in the order they were noted.
   static const char* const kStageOrder[] = {"load", "time_step_plan", "steady_state", "segments_and_nodes",
-                                            "results_file_create", "results_file_wait", "stepping", "results_file_finish"};
+                                            "results_file_attach", "results_file_create", "results_file_wait", "stepping", "results_file_finish"};
   const std::vector<std::pair<std::string, double>>& noted = simulation.stageSeconds();
   nlohmann::ordered_json stages = nlohmann::ordered_json::object();
   for (const char* stage : kStageOrder) {

@@ -33,6 +33,8 @@ constexpr std::size_t kTargetDatasetBlockBytes = std::size_t{1} << 20;
 // that splits its run into many short blocks costs seconds (measured: 32 MiB, 91-row blocks, took
 // the 10 s run of that network's stepping loop from 0.6 s to 5.4 s); 256 MiB writes it in one block.
 constexpr std::size_t kBufferBudgetBytes = std::size_t{256} << 20;
+// The sample blocks' share of it is split between the two storages of a streamed run.
+constexpr std::size_t kSampleStorages = 2;
 
 #if defined(__SSE2__)
 constexpr bool kStreamsColumns = true;
@@ -157,10 +159,12 @@ Recording recordingLayout(const NetworkDefinition& network, const TimeStepPlan& 
     r.inlineValves.push_back(std::move(valve));
   }
   r.plannedSamples = plannedRowsOf(plan.steps, r.sampleStride);
-  // Rows per block as if every series had its column: the same blocks, so the same writes, as
-  // before the heads shared their nodes' columns; the block is that much smaller.
+  // Rows per block from the columns stored (a pipe end's head is its node's column, Recorder), so
+  // that the two storages a run streaming to a thread of its own alternates between
+  // (RecordingSink::takeSamples) stay within the budget together.
   const std::size_t series = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), r.probes.size(), r.inlineValves.size());
-  r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), series * sizeof(double), r.plannedSamples);
+  const std::size_t columns = series - 2 * network.pipes.size();
+  r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), kSampleStorages * columns * sizeof(double), r.plannedSamples);
   std::size_t widestProfile = 0, profilePoints = 0;
   for (const Recording::Profile& profile : r.profiles) {
     widestProfile = std::max(widestProfile, profile.position.size());
@@ -180,10 +184,9 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) :
   lastStep_ = plan.steps;
   seriesCount_ = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), r.probes.size(), r.inlineValves.size());
   columnCount_ = seriesCount_ - 2 * network.pipes.size();
-  columnOfSeries_ = sampleColumns(network, r);
+  columnOfSeries_ = std::make_shared<const std::vector<std::size_t>>(sampleColumns(network, r));
   columnStride_ = (r.sampleRowsPerBlock + kStagedRows - 1) / kStagedRows * kStagedRows;
-  sampleStorage_.assign(columnCount_ * columnStride_ + kDoublesPerCacheLine, 0.0);  // room to start on a line boundary
-  samples_ = firstLineOf(sampleStorage_);
+  useSampleStorage(newSampleStorage());
   streamsColumns_ = kStreamsColumns && columnCount_ * columnStride_ * sizeof(double) >= kSmallestStreamedBlockBytes;
   stage_.assign(kStagedRows * columnCount_, 0.0);
   // Pipe → its profiles and envelopes, each pipe's in their listed order.
@@ -429,12 +432,31 @@ void Recorder::moveUnfinishedStagedRows() {
   stagedFrom_ = sampleRows_;
 }
 
+std::shared_ptr<SampleStorage> Recorder::newSampleStorage() {
+  auto storage = std::make_shared<SampleStorage>();
+  storage->values.assign(columnCount_ * columnStride_ + kDoublesPerCacheLine, 0.0);  // room to start on a line boundary
+  storage->columns = columnOfSeries_;
+  ++sampleStoragesMade_;
+  return storage;
+}
+
+void Recorder::useSampleStorage(std::shared_ptr<SampleStorage> storage) {
+  sampleStorage_ = std::move(storage);
+  samples_ = firstLineOf(sampleStorage_->values);
+}
+
 void Recorder::flushSamples() {
   if (sampleRows_ == 0) return;
   moveUnfinishedStagedRows();
   const Recording& r = recording_;
-  sink_->appendSamples({sampleRows_, columnStride_, r.nodeHead.size(), r.pipeEnds.size(), r.probes.size(),
-                        r.inlineValves.size(), samples_, columnOfSeries_.data()});
+  // The storage stays this recorder's too until the next one is in hand: if the sink throws, the
+  // rows are where they were.
+  std::shared_ptr<SampleStorage> next =
+      sink_->takeSamples({sampleRows_, columnStride_, r.nodeHead.size(), r.pipeEnds.size(), r.probes.size(),
+                          r.inlineValves.size(), samples_, columnOfSeries_->data()},
+                         sampleStorage_);
+  if (!next) next = spareSampleStorage_ ? std::move(spareSampleStorage_) : newSampleStorage();
+  useSampleStorage(std::move(next));
   sampleRows_ = 0;
   stagedFrom_ = 0;
   handedOn_ = true;
@@ -460,6 +482,9 @@ void Recorder::streamTo(RecordingSink& sink) {
   if (sink_ != &memory_) throw std::logic_error("Recorder::streamTo: the recording already streams to a sink");
   if (handedOn_) takeBackFromMemory();
   sink_ = &sink;
+  if (sink.keepsSampleBlocks() && recording_.plannedSamples > recording_.sampleRowsPerBlock && !spareSampleStorage_) {
+    spareSampleStorage_ = newSampleStorage();
+  }
 }
 
 // Rows already handed to memory (recording() was read before streaming began, e.g. for the file's
@@ -477,7 +502,7 @@ void Recorder::takeBackFromMemory() {
   const std::vector<std::vector<double>*> series = seriesInBlockOrder(r);
   std::vector<char> columnDone(columnCount_, 0);
   for (std::size_t s = 0; s < series.size(); ++s) {
-    const std::size_t c = columnOfSeries_[s];
+    const std::size_t c = (*columnOfSeries_)[s];
     if (!columnDone[c]) {
       columnDone[c] = 1;
       double* column = samples_ + c * stride;
@@ -535,7 +560,8 @@ void Recorder::copyEnvelopesToRecording() {
 }
 
 std::size_t Recorder::bufferedBytes() const {
-  std::size_t doubles = sampleStorage_.capacity() + stage_.capacity();
+  // Every sample storage made, wherever it is now (the sink may hold one).
+  std::size_t doubles = sampleStoragesMade_ * sampleStorage_->values.capacity() + stage_.capacity();
   for (const ProfileBuffer& buffer : profileBuffers_) doubles += buffer.time.capacity() + buffer.head.capacity() + buffer.flow.capacity();
   return doubles * sizeof(double);
 }

@@ -108,12 +108,23 @@ class Recorder {
   // Tested bit for bit against the segments' own end heads at every step
   // (ShippedNetwork.PipeEndHeadsAreTheirNodesHeadsAtEveryStep, tests/verification/shipped_networks_test.cpp).
   std::size_t seriesCount_ = 0, columnCount_ = 0;
-  std::vector<std::size_t> columnOfSeries_;  // [series] → column
-  // The block: [column][columnStride_], SampleBlock's layout (rowCapacity = columnStride_, columns =
-  // columnOfSeries_), from samples_, the first 64-byte boundary in sampleStorage_ (set once; the
-  // storage never grows).
-  std::vector<double> sampleStorage_;
+  // [series] → column; shared with every storage (SampleStorage::columns), so that a block a sink
+  // keeps stays whole after the recorder is gone.
+  std::shared_ptr<const std::vector<std::size_t>> columnOfSeries_;
+  // The block being filled: [column][columnStride_], SampleBlock's layout (rowCapacity =
+  // columnStride_, columns = columnOfSeries_), from samples_, the first 64-byte boundary of
+  // sampleStorage_->values (a storage never grows). A full block goes to the sink with its storage
+  // (RecordingSink::takeSamples), which returns the one to fill next: the same, when the sink read
+  // the block during the call; when it writes the block on a thread of its own, the other of two
+  // storages, so that the run goes on stepping while the block is written (and while results.h5 is
+  // still being created: the 10 226-pipe grid's first block fills before that, docs/performance.md
+  // §Output). The second storage is made only when the sink keeps blocks and the run is longer
+  // than one: when the sink starts (streamTo), so that no step waits for its memory.
+  std::shared_ptr<SampleStorage> sampleStorage_, spareSampleStorage_;
+  std::size_t sampleStoragesMade_ = 0;
   double* samples_ = nullptr;
+  void useSampleStorage(std::shared_ptr<SampleStorage> storage);
+  std::shared_ptr<SampleStorage> newSampleStorage();
   // Doubles from one series' column to the next: the rows of a block rounded up to whole 64-byte
   // lines, so that each group of kStagedRows rows of a series is one aligned line.
   std::size_t columnStride_ = 0;

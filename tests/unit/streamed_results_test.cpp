@@ -433,6 +433,76 @@ NetworkDefinition referenceRigSampledEveryStep(double duration) {
   return network;
 }
 
+// A sink that keeps each block, as the file's thread does (RecordingSink::takeSamples), until the
+// next one arrives, and only then reads it: it checks that the recorder filled another storage
+// meanwhile, leaving the kept block as it was handed on.
+class KeepingSink final : public RecordingSink {
+ public:
+  std::vector<double> times, valveHeads, flowEnds;  // series 0, node 1 and pipe 0's flowEnd
+  std::set<const SampleStorage*> storages;         // every storage handed on
+  std::size_t blocks = 0, blocksChanged = 0;
+  bool keepsSampleBlocks() const override { return true; }
+  void appendSamples(const SampleBlock&) override { ADD_FAILURE() << "a keeping sink gets its blocks by takeSamples"; }
+  void appendProfile(const ProfileBlock&) override {}
+  std::shared_ptr<SampleStorage> takeSamples(const SampleBlock& block, std::shared_ptr<SampleStorage> storage) override {
+    storages.insert(storage.get());
+    std::shared_ptr<SampleStorage> previous = readKept();
+    kept_ = block;
+    keptStorage_ = std::move(storage);
+    keptCopy_ = seriesOf(block);
+    ++blocks;
+    return previous;  // null the first time: the recorder's second storage
+  }
+  // The last block kept, read (once the run is over).
+  void readLast() { (void)readKept(); }
+
+ private:
+  SampleBlock kept_{};
+  std::shared_ptr<SampleStorage> keptStorage_;
+  std::vector<std::vector<double>> keptCopy_;
+  static std::vector<std::vector<double>> seriesOf(const SampleBlock& block) {
+    std::vector<std::vector<double>> series;
+    for (const double* values : {block.time(), block.nodeHead(1), block.pipeEnd(0, SampleBlock::flowEnd)}) {
+      series.emplace_back(values, values + block.rows);
+    }
+    return series;
+  }
+  std::shared_ptr<SampleStorage> readKept() {
+    if (!keptStorage_) return nullptr;
+    const std::vector<std::vector<double>> now = seriesOf(kept_);
+    if (now != keptCopy_) ++blocksChanged;
+    times.insert(times.end(), now[0].begin(), now[0].end());
+    valveHeads.insert(valveHeads.end(), now[1].begin(), now[1].end());
+    flowEnds.insert(flowEnds.end(), now[2].begin(), now[2].end());
+    return std::move(keptStorage_);
+  }
+};
+
+// The recorder alternates between two storages for a sink that keeps blocks: each block stays as it
+// was handed on while the next fills, the series are every row in order (the in-memory run's, bit
+// for bit), and the second storage is made before the first step, not in the run.
+TEST(StreamedResults, ASinkThatKeepsBlocksGetsThemWholeFromTwoStorages) {
+  const NetworkDefinition network = referenceRigSampledEveryStep(0.05);  // 3126 rows: 3 blocks of 1024, and the last
+  Simulation inMemory(network), streamed(network);
+  inMemory.run();
+  ASSERT_EQ(streamed.recording().sampleRowsPerBlock, 1024u);
+  const std::size_t oneStorage = streamed.recordingBufferBytes();
+  KeepingSink sink;
+  streamed.streamRecordingTo(sink);
+  const std::size_t twoStorages = streamed.recordingBufferBytes();
+  EXPECT_GT(twoStorages, oneStorage);
+  streamed.run();
+  (void)streamed.recording();  // hands the last block on
+  sink.readLast();
+  EXPECT_EQ(streamed.recordingBufferBytes(), twoStorages) << "a storage was made during the run";
+  EXPECT_EQ(sink.blocks, 4u);
+  EXPECT_EQ(sink.storages.size(), 2u);
+  EXPECT_EQ(sink.blocksChanged, 0u) << "the recorder wrote into a block the sink kept";
+  EXPECT_EQ(sink.times, inMemory.recording().time);
+  EXPECT_EQ(sink.valveHeads, inMemory.recording().nodeHead[1]);
+  EXPECT_EQ(sink.flowEnds, inMemory.recording().pipeEnds[0].flowEnd);
+}
+
 // Alongside, the blocks go to the file's thread as copies and are written there while the run steps
 // (results_writer.cpp); written on the run's thread instead, they make the same bytes: the rig, one
 // pipe, runs on one thread either way.
@@ -544,7 +614,7 @@ TEST(StreamedResults, SummaryTimesEveryStageInRunOrder) {
     EXPECT_GE(seconds.get<double>(), 0.0) << name;
   }
   const std::vector<std::string> expected{"load", "time_step_plan", "steady_state", "segments_and_nodes",
-                                          "results_file_create", "results_file_wait", "stepping", "results_file_finish"};
+                                          "results_file_attach", "results_file_create", "results_file_wait", "stepping", "results_file_finish"};
   EXPECT_EQ(names, expected);
   EXPECT_EQ(stages.at("load").get<double>(), 0.25);
   EXPECT_EQ(stages.at("stepping").get<double>(), summary.at("wall_seconds").get<double>());
