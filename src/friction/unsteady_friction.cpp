@@ -80,32 +80,50 @@ template <bool kFused>
 typedef double PointBlock __attribute__((vector_size(64)));
 constexpr int kBlock = 8;
 
-// Baseline. Unfused, its blocks of eight multiply and add per lane exactly as the scalar tail does;
-// fused (a target with a fast FMA), every point goes through std::fma.
+// The blocks of a sweep over `points`: blocks of `wide` points from the first, then at most one of
+// `narrow`, then single points. A reversed sweep takes the same blocks last to first, so every point
+// is updated by the same code either way.
+struct SweepBlocks {
+  int wideEnd, narrowEnd;
+  SweepBlocks(int points, int wide, int narrow)
+      : wideEnd(points / wide * wide), narrowEnd(wideEnd + (points - wideEnd) / narrow * narrow) {}
+};
+
+// Eight points of the unfused baseline, multiplied and added per lane exactly as the scalar tail does.
+void convolutionBlockBaseline(int j, int terms, std::size_t stride, const double* __restrict decay,
+                              const double* __restrict gain, const double* __restrict flowNew,
+                              const double* __restrict flowOld, double* __restrict state, double* __restrict loss,
+                              double scale) {
+  // memcpy: the unaligned vector loads and stores (no alignment is assumed for the arrays).
+  PointBlock newer, older, sum = {};
+  std::memcpy(&newer, flowNew + j, sizeof newer);
+  std::memcpy(&older, flowOld + j, sizeof older);
+  const PointBlock change = newer - older;
+  for (int k = 0; k < terms; ++k) {
+    double* z = state + k * stride + j;
+    PointBlock history;
+    std::memcpy(&history, z, sizeof history);
+    history = decay[k] * history + change;
+    std::memcpy(z, &history, sizeof history);
+    sum = gain[k] * history + sum;
+  }
+  sum *= scale;
+  std::memcpy(loss + j, &sum, sizeof sum);
+}
+
+// Baseline: unfused, blocks of eight, then single points; fused (a target with a fast FMA), every
+// point alone through std::fma.
 void convolutionUpdateBaseline(int terms, int points, std::size_t stride, const double* __restrict decay, const double* __restrict gain,
                                const double* __restrict flowNew, const double* __restrict flowOld,
-                               double* __restrict state, double* __restrict loss, double scale) {
-  int j = 0;
-  if constexpr (!kBaselineFused) {
-    for (; j + kBlock <= points; j += kBlock) {
-      // memcpy: the unaligned vector loads and stores (no alignment is assumed for the arrays).
-      PointBlock newer, older, sum = {};
-      std::memcpy(&newer, flowNew + j, sizeof newer);
-      std::memcpy(&older, flowOld + j, sizeof older);
-      const PointBlock change = newer - older;
-      for (int k = 0; k < terms; ++k) {
-        double* z = state + k * stride + j;
-        PointBlock history;
-        std::memcpy(&history, z, sizeof history);
-        history = decay[k] * history + change;
-        std::memcpy(z, &history, sizeof history);
-        sum = gain[k] * history + sum;
-      }
-      sum *= scale;
-      std::memcpy(loss + j, &sum, sizeof sum);
-    }
+                               double* __restrict state, double* __restrict loss, double scale, bool reversed) {
+  const int blockedEnd = kBaselineFused ? 0 : points / kBlock * kBlock;
+  if (!reversed) {
+    for (int j = 0; j < blockedEnd; j += kBlock) convolutionBlockBaseline(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blockedEnd; j < points; ++j) updatePoint<kBaselineFused>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+  } else {
+    for (int j = points - 1; j >= blockedEnd; --j) updatePoint<kBaselineFused>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blockedEnd - kBlock; j >= 0; j -= kBlock) convolutionBlockBaseline(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
   }
-  for (; j < points; ++j) updatePoint<kBaselineFused>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
 }
 
 #if SURGE_INSTRUCTION_SET_VERSIONS
@@ -146,11 +164,17 @@ __attribute__((target("avx2,fma"))) void convolutionUpdateAvx2Fma(int terms, int
                                                                   const double* __restrict flowNew,
                                                                   const double* __restrict flowOld,
                                                                   double* __restrict state, double* __restrict loss,
-                                                                  double scale) {
-  int j = 0;
-  for (; j + 8 <= points; j += 8) convolutionBlockAvx2Fma<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
-  for (; j + 4 <= points; j += 4) convolutionBlockAvx2Fma<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
-  for (; j < points; ++j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+                                                                  double scale, bool reversed) {
+  const SweepBlocks blocks(points, 8, 4);
+  if (!reversed) {
+    for (int j = 0; j < blocks.wideEnd; j += 8) convolutionBlockAvx2Fma<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blocks.wideEnd; j < blocks.narrowEnd; j += 4) convolutionBlockAvx2Fma<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blocks.narrowEnd; j < points; ++j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+  } else {
+    for (int j = points - 1; j >= blocks.narrowEnd; --j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blocks.narrowEnd - 4; j >= blocks.wideEnd; j -= 4) convolutionBlockAvx2Fma<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blocks.wideEnd - 8; j >= 0; j -= 8) convolutionBlockAvx2Fma<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+  }
 }
 
 template <int kVectors>
@@ -181,11 +205,18 @@ __attribute__((target("avx512f,avx2,fma"))) void convolutionUpdateAvx512(int ter
                                                                          const double* __restrict flowNew,
                                                                          const double* __restrict flowOld,
                                                                          double* __restrict state,
-                                                                         double* __restrict loss, double scale) {
-  int j = 0;
-  for (; j + 16 <= points; j += 16) convolutionBlockAvx512<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
-  for (; j + 8 <= points; j += 8) convolutionBlockAvx512<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
-  for (; j < points; ++j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+                                                                         double* __restrict loss, double scale,
+                                                                         bool reversed) {
+  const SweepBlocks blocks(points, 16, 8);
+  if (!reversed) {
+    for (int j = 0; j < blocks.wideEnd; j += 16) convolutionBlockAvx512<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blocks.wideEnd; j < blocks.narrowEnd; j += 8) convolutionBlockAvx512<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blocks.narrowEnd; j < points; ++j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+  } else {
+    for (int j = points - 1; j >= blocks.narrowEnd; --j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blocks.narrowEnd - 8; j >= blocks.wideEnd; j -= 8) convolutionBlockAvx512<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blocks.wideEnd - 16; j >= 0; j -= 16) convolutionBlockAvx512<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+  }
 }
 #endif
 
@@ -202,7 +233,9 @@ ConvolutionFriction::UpdateFunction convolutionUpdateFor(InstructionSet set) {
 }  // namespace
 
 void ConvolutionFriction::update(const double* flowNew, const double* flowOld) {
-  update_(terms_, points_, stride_, decay_.data(), gain_.data(), flowNew, flowOld, state_.data(), headLoss_.data(), lossPerFlow_);
+  update_(terms_, points_, stride_, decay_.data(), gain_.data(), flowNew, flowOld, state_.data(), headLoss_.data(), lossPerFlow_,
+          reversed_);
+  reversed_ = !reversed_;
 }
 
 std::string ConvolutionFriction::describe() const {

@@ -49,9 +49,10 @@ class ConvolutionFriction final : public UnsteadyFriction {
   std::string describe() const override;
   int terms() const { return terms_; }
 
-  // One version of the update (terms, points, the state's row stride, a_k, b_k, new flows, old flows, z, loss, scale).
+  // One version of the update (terms, points, the state's row stride, a_k, b_k, new flows, old flows, z, loss, scale,
+  // whether the points go last to first).
   using UpdateFunction = void (*)(int, int, std::size_t, const double*, const double*, const double*, const double*,
-                                  double*, double*, double);
+                                  double*, double*, double, bool);
 
  private:
   std::string name_;
@@ -62,6 +63,11 @@ class ConvolutionFriction final : public UnsteadyFriction {
   std::vector<double> decay_, gain_;  // a_k, b_k
   std::size_t stride_;                // doubles from one term's row of state to the next's
   CacheAlignedArray state_;           // z_k, [term][point], each row from a cache line
+  // Every other update goes through the points last to first: the history it starts on is the
+  // history the update before ended on, still in L1 when the pipe's is larger (the rig's 61 KB:
+  // 4 % faster a node-step, docs/performance.md §Kernels). Each point's update is its own, so the
+  // direction changes no bit.
+  bool reversed_ = false;
 };
 
 // Instantaneous-acceleration model (Brunone, Vítkovský sign-corrected):

@@ -133,9 +133,9 @@ struct StreamedRunOutputs::State {
   // The sample storages the file's thread has handed back (takeSamples), and how many it holds in
   // all, handed back or not; guarded by storageMutex. Declared before the thread, whose tasks hand
   // their storages back here also when they are dropped unrun.
-  std::mutex storageMutex;
-  std::condition_variable storageHandedBack;
-  std::vector<std::shared_ptr<SampleStorage>> handedBackStorages;
+  std::mutex storageMutex{};
+  std::condition_variable storageHandedBack{};
+  std::vector<std::shared_ptr<SampleStorage>> handedBackStorages{};
   std::size_t heldStorages = 0;
   double storageWaitSeconds = 0.0;  // the run's time waiting for a storage, in s
   // The thread that creates the file and writes its blocks (FileWork::alongside); declared
