@@ -124,7 +124,9 @@ class Simulation {
   // last block when the last planned step is taken. Call before the first step; `sink` must outlive
   // the stepping. Throws std::logic_error when steps were already taken.
   void streamRecordingTo(RecordingSink& sink);
-  // Bytes the recorder's buffers hold: fixed at construction, whatever the number of steps.
+  // Bytes of the recorder's buffers, wherever they are (a streaming sink may hold one of its two
+  // blocks of series): fixed at construction, and at streamRecordingTo for a sink that keeps blocks
+  // (RecordingSink::keepsSampleBlocks), whatever the number of steps.
   std::size_t recordingBufferBytes() const;
   double time() const;
   long stepsTaken() const;

@@ -179,6 +179,13 @@ Recording recordingLayout(const NetworkDefinition& network, const TimeStepPlan& 
   return r;
 }
 
+bool Recorder::streamsColumnsOf(const Recording& layout) {
+  const std::size_t columns = 1 + layout.nodeHead.size() + 2 * layout.pipeEnds.size() + 2 * layout.probes.size() +
+                              2 * layout.inlineValves.size();
+  const std::size_t stride = (layout.sampleRowsPerBlock + kStagedRows - 1) / kStagedRows * kStagedRows;
+  return columns * stride * sizeof(double) >= kSmallestStreamedBlockBytes;
+}
+
 Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) : recording_(recordingLayout(network, plan)) {
   const Recording& r = recording_;
   lastStep_ = plan.steps;
@@ -187,7 +194,7 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) :
   columnOfSeries_ = std::make_shared<const std::vector<std::size_t>>(sampleColumns(network, r));
   columnStride_ = (r.sampleRowsPerBlock + kStagedRows - 1) / kStagedRows * kStagedRows;
   useSampleStorage(newSampleStorage());
-  streamsColumns_ = kStreamsColumns && columnCount_ * columnStride_ * sizeof(double) >= kSmallestStreamedBlockBytes;
+  streamsColumns_ = kStreamsColumns && streamsColumnsOf(r);
   stage_.assign(kStagedRows * columnCount_, 0.0);
   // Pipe → its profiles and envelopes, each pipe's in their listed order.
   auto indexByPipe = [&](const auto& items, std::vector<int>& start, std::vector<int>& order) {
@@ -267,9 +274,8 @@ double flowOf(const Recording::InlineValve& valve, const std::vector<std::unique
   return valve.upstreamEndsAtValve ? upstream.endFlow() : -upstream.startFlow();
 }
 
-// Columns [begin, end) of a whole staged group (kStagedRows rows, [row][column] in `stage`) into
-// their columns, one aligned 64-byte line each from `firstRowOfColumns` (column s at s · stride),
-// with non-temporal stores (recorder.hpp). The caller fences (fenceStreamedRows).
+}  // namespace
+
 void streamStagedGroup(const double* stage, std::size_t columnCount, std::size_t begin, std::size_t end,
                        double* firstRowOfColumns, std::size_t stride) {
   constexpr std::size_t rows = Recorder::stagedRowsPerGroup();
@@ -286,6 +292,8 @@ void streamStagedGroup(const double* stage, std::size_t columnCount, std::size_t
 #endif
   }
 }
+
+namespace {
 
 // Orders this thread's non-temporal stores before its later stores (the barrier, the flush).
 void fenceStreamedRows() {

@@ -43,6 +43,13 @@ std::vector<std::size_t> sampleSeriesSources(const NetworkDefinition& network, c
 // results.h5, which can so be made before the run is set up).
 Recording recordingLayout(const NetworkDefinition& network, const TimeStepPlan& plan);
 
+// Columns [begin, end) of a whole staged group (Recorder::stagedRowsPerGroup() rows, [row][column]
+// in `stage`, `columnCount` a row) into their columns, one aligned 64-byte line each from
+// `firstRowOfColumns` (column s at s · stride), with non-temporal stores where the target has
+// them (SSE2); the caller fences them (tests/unit/recorder_streaming_test.cpp).
+void streamStagedGroup(const double* stage, std::size_t columnCount, std::size_t begin, std::size_t end,
+                       double* firstRowOfColumns, std::size_t stride);
+
 class Recorder {
  public:
   Recorder(const NetworkDefinition& network, const TimeStepPlan& plan);
@@ -90,6 +97,10 @@ class Recorder {
   // cache until it is flushed anyway. Smaller blocks (the reference rig's is 60 KB) stay in cache
   // and are written with ordinary stores.
   static constexpr std::size_t kSmallestStreamedBlockBytes = std::size_t{4} << 20;
+  // Whether a recorder of `layout` (recordingLayout) writes its sample blocks so, where the target
+  // has non-temporal stores: its stored columns (a pipe end's head shares its node's) at its rows
+  // per block, rounded up to whole staged groups, against kSmallestStreamedBlockBytes.
+  static bool streamsColumnsOf(const Recording& layout);
 
  private:
   Recording recording_;

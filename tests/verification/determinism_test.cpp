@@ -141,8 +141,10 @@ void forEachNodeAndEndSeries(const Recording& a, const Recording& b, Check check
 
 // A block of sample columns of Recorder::kSmallestStreamedBlockBytes or more is written with
 // non-temporal stores (src/simulation/recorder.hpp), which the small runs above never do. The
-// 182-pipe grid sampled at every step for 2.5 s (1400 steps: a block of 1024 rows of 829 series,
-// 6.8 MB, handed on during the run, then a partial one) takes that path. Checked at every row: the
+// 182-pipe grid sampled at every step for 2.5 s, with 40 probes (1400 steps: a block of 1024 rows
+// of 545 stored columns, 4.5 MB, handed on during the run, then a partial one) takes that path:
+// without the probes its 465 columns (a pipe end's head is its node's column) make 3.8 MB, which
+// does not, and the test said so (Recorder::streamsColumnsOf). Checked at every row: the
 // time is the step's, the end series of three pipes are the first and last points of their
 // profiles (recorded every step through a buffer of their own), every node's head is the head at
 // the ends of the pipes that meet there, the first rows are those of a run
@@ -155,6 +157,10 @@ TEST(Determinism, LargeBlocksOfSeriesAreRecordedLikeSmallOnes) {
     overrides.duration = duration;
     overrides.samplingInterval = 1e-9;  // below Δt: every step
     applyOverrides(grid, overrides);
+    // Probes half-way along the first 40 pipes: two stored columns each, against the node heads'.
+    for (std::size_t p = 0; p < 40; ++p) {
+      grid.outputs.probes.push_back({"probe_" + std::to_string(p), grid.pipes[p].name, 0.5 * grid.pipes[p].length, SourceLocation{}});
+    }
     if (withProfiles) {
       for (std::size_t p : {std::size_t{0}, grid.pipes.size() / 2, grid.pipes.size() - 1}) {
         grid.outputs.profilePipes.emplace_back(grid.pipes[p].name, SourceLocation{});
@@ -166,7 +172,7 @@ TEST(Determinism, LargeBlocksOfSeriesAreRecordedLikeSmallOnes) {
   auto runOf = [](NetworkDefinition network, int threads, bool expectStreamedBlock) {
     auto simulation = std::make_unique<Simulation>(std::move(network));
     simulation->setThreads(threads);
-    EXPECT_EQ(simulation->recordingBufferBytes() >= Recorder::kSmallestStreamedBlockBytes, expectStreamedBlock);
+    EXPECT_EQ(Recorder::streamsColumnsOf(simulation->recording()), expectStreamedBlock);
     simulation->run();
     return simulation;
   };
