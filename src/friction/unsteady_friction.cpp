@@ -90,10 +90,10 @@ struct SweepBlocks {
 };
 
 // Eight points of the unfused baseline, multiplied and added per lane exactly as the scalar tail does.
-void convolutionBlockBaseline(int j, int terms, std::size_t stride, const double* __restrict decay,
-                              const double* __restrict gain, const double* __restrict flowNew,
-                              const double* __restrict flowOld, double* __restrict state, double* __restrict loss,
-                              double scale) {
+[[gnu::always_inline]] inline void convolutionBlockBaseline(int j, int terms, std::size_t stride, const double* __restrict decay,
+                                                            const double* __restrict gain, const double* __restrict flowNew,
+                                                            const double* __restrict flowOld, double* __restrict state,
+                                                            double* __restrict loss, double scale) {
   // memcpy: the unaligned vector loads and stores (no alignment is assumed for the arrays).
   PointBlock newer, older, sum = {};
   std::memcpy(&newer, flowNew + j, sizeof newer);

@@ -10,13 +10,13 @@
 #include <algorithm>
 #include <cerrno>
 #include <condition_variable>
-#include <mutex>
-#include <vector>
 #include <cstring>
-#include <memory>
 #include <exception>
 #include <fstream>
+#include <memory>
+#include <mutex>
 #include <system_error>
+#include <vector>
 
 #include "io/file_thread.hpp"
 #include "io/results_file.hpp"
@@ -110,10 +110,11 @@ void writeRunOutputs(const Simulation& simulation, const std::string& directory)
   }
 }
 
-// Copies of blocks on their way to the file's thread may hold this much memory before the run's
-// thread waits for that thread's writes; a larger block is written on the run's thread (its copy
-// would double the largest buffer of a large network, for a write that is short beside the steps
-// that fill such a block).
+// Copies of blocks on their way to the file's thread (profile blocks, and sample blocks handed to
+// appendSamples directly, as replayRecording does; the recorder's sample blocks go with their own
+// storage, takeSamples) may hold this much memory before the run's thread waits for that thread's
+// writes; a larger block is written on the run's thread (its copy would double the largest buffer
+// of a large network, for a write that is short beside the steps that fill such a block).
 constexpr std::size_t kQueuedCopiesLimitBytes = std::size_t{64} << 20;
 
 struct StreamedRunOutputs::State {
@@ -158,10 +159,13 @@ struct StreamedRunOutputs::State {
    public:
     HeldStorage(State& state, std::shared_ptr<SampleStorage> storage) : state_(state), storage_(std::move(storage)) {}
     ~HeldStorage() {
+      if (!storage_) return;
       std::lock_guard<std::mutex> lock(state_.storageMutex);
-      state_.handedBackStorages.push_back(std::move(storage_));
+      state_.handedBackStorages.push_back(std::move(storage_));  // room for both reserved: does not throw
       state_.storageHandedBack.notify_one();
     }
+    // The task was never queued: the storage stays the recorder's, not handed back.
+    void keep() { storage_.reset(); }
     HeldStorage(const HeldStorage&) = delete;
     HeldStorage& operator=(const HeldStorage&) = delete;
 
@@ -203,6 +207,7 @@ void StreamedRunOutputs::start(const TimeStepPlan& plan, FileWork work) {
   state.timeStep = plan.dt;
   state.plannedSteps = plan.steps;
   state.layout = recordingLayout(*state.network, plan);
+  state.handedBackStorages.reserve(2);  // the most there are (takeSamples)
   try {
     reportingOutputErrors(state.paths, [&] {
       state.createdDirectory = createDirectories(state.directory);
@@ -315,9 +320,10 @@ StreamedRunOutputs::~StreamedRunOutputs() {
   if (!state_->committed) state_->discard();
 }
 
-// A block handed on is valid only during the call (recording_sink.hpp): for the file's thread its
-// stored columns are copied, packed (rowCapacity = rows), with its map from series to column, into
-// memory the task owns.
+// A block handed on here is valid only during the call (recording_sink.hpp): for the file's thread
+// its stored columns are copied, packed (rowCapacity = rows), with its map from series to column,
+// into memory the task owns. The recorder's own blocks come by takeSamples, without a copy; this is
+// for other callers (replayRecording) and for the run's thread when there is no file thread.
 void StreamedRunOutputs::appendSamples(const SampleBlock& block) {
   reportingOutputErrors(state_->paths, [&] {
     State& state = *state_;
@@ -355,19 +361,24 @@ std::shared_ptr<SampleStorage> StreamedRunOutputs::takeSamples(const SampleBlock
     appendSamples(block);
     return storage;
   }
-  {
-    std::lock_guard<std::mutex> lock(state.storageMutex);
-    ++state.heldStorages;
-  }
   reportingOutputErrors(state.paths, [&] {
     // Written from the recorder's own storage: no copy, and no bytes counted against the copies'
-    // limit (there are at most two storages). If submit throws, the held storage is handed back.
+    // limit (there are at most two storages). When submit throws, the task was not queued and the
+    // storage is still the recorder's alone: it is not handed back (the recorder keeps it, with its
+    // rows, and a later block must not be given it while the recorder fills it).
     auto held = std::make_shared<State::HeldStorage>(state, std::move(storage));
-    state.fileThread->submit([&state, block, held] { state.file->appendSamples(block); }, 0);
+    try {
+      state.fileThread->submit([&state, block, held] { state.file->appendSamples(block); }, 0);
+    } catch (...) {
+      held->keep();
+      throw;
+    }
   });
+  // Only this thread counts them (a storage is handed back under the lock, whenever its task ends).
+  std::unique_lock<std::mutex> lock(state.storageMutex);
+  ++state.heldStorages;
   // The storage to fill next: one handed back, or, when the file's thread holds only this block,
   // none (the recorder makes its second); else the one it is writing, once written.
-  std::unique_lock<std::mutex> lock(state.storageMutex);
   if (state.handedBackStorages.empty() && state.heldStorages == 1) return nullptr;
   if (state.handedBackStorages.empty()) {
     Stopwatch waiting;
@@ -417,6 +428,7 @@ void StreamedRunOutputs::commit() {
     simulation.noteStageSeconds("results_file_wait",
                                 (state.fileThread ? state.fileThread->waitedSeconds() : 0.0) + state.storageWaitSeconds);
     state.fileThread.reset();  // idle now (if there was one): the rest is written here
+    state.handedBackStorages.clear();  // a block of series the recorder no longer needs (up to 128 MiB)
     Stopwatch stopwatch;
     file.finish(simulation.recording());  // recording() hands the last block on first
     state.file.reset();

@@ -463,6 +463,9 @@ void Recorder::flushSamples() {
       sink_->takeSamples({sampleRows_, columnStride_, r.nodeHead.size(), r.pipeEnds.size(), r.probes.size(),
                           r.inlineValves.size(), samples_, columnOfSeries_->data()},
                          sampleStorage_);
+  // After the last step nothing more is recorded: no storage is made for rows that never come (the
+  // one handed on stays the current one, never written again).
+  if (!next && finished_) next = sampleStorage_;
   if (!next) next = spareSampleStorage_ ? std::move(spareSampleStorage_) : newSampleStorage();
   useSampleStorage(std::move(next));
   sampleRows_ = 0;
@@ -488,11 +491,12 @@ void Recorder::flush() {
 
 void Recorder::streamTo(RecordingSink& sink) {
   if (sink_ != &memory_) throw std::logic_error("Recorder::streamTo: the recording already streams to a sink");
-  if (handedOn_) takeBackFromMemory();
-  sink_ = &sink;
+  // The spare first: if its memory cannot be had, the recorder is as it was, still recording to memory.
   if (sink.keepsSampleBlocks() && recording_.plannedSamples > recording_.sampleRowsPerBlock && !spareSampleStorage_) {
     spareSampleStorage_ = newSampleStorage();
   }
+  if (handedOn_) takeBackFromMemory();
+  sink_ = &sink;
 }
 
 // Rows already handed to memory (recording() was read before streaming began, e.g. for the file's

@@ -15,13 +15,13 @@ namespace {
 
 constexpr std::size_t kRows = Recorder::stagedRowsPerGroup();
 
-// The block's columns after moving columns [begin, end) of `stage`, every other double left as
-// `untouched`.
+// The block's columns after moving columns [begin, end) of `stage` into the group of rows starting
+// at `firstRow` (a multiple of the group's rows), every other double left as `untouched`.
 std::vector<double> movedColumns(const std::vector<double>& stage, std::size_t columnCount, std::size_t begin,
-                                 std::size_t end, std::size_t stride, double untouched) {
+                                 std::size_t end, std::size_t stride, std::size_t firstRow, double untouched) {
   CacheAlignedArray block(columnCount * stride);
   std::fill(block.data(), block.data() + block.size(), untouched);
-  streamStagedGroup(stage.data(), columnCount, begin, end, block.data(), stride);
+  streamStagedGroup(stage.data(), columnCount, begin, end, block.data() + firstRow, stride);
   return std::vector<double>(block.data(), block.data() + block.size());
 }
 
@@ -38,11 +38,14 @@ TEST(RecorderStreaming, EachColumnGetsItsEightRowsAndNothingElseIsWritten) {
       for (std::size_t end = begin; end <= columnCount; end += 1 + (end - begin) / 2) {
         SCOPED_TRACE(std::to_string(columnCount) + " columns, [" + std::to_string(begin) + ", " + std::to_string(end) + ")");
         const double untouched = 1e9;  // outside the stage values' range
-        const std::vector<double> moved = movedColumns(stage, columnCount, begin, end, stride, untouched);
-        for (std::size_t s = 0; s < columnCount; ++s) {
-          for (std::size_t i = 0; i < stride; ++i) {
-            const double expected = (s >= begin && s < end && i < kRows) ? stage[i * columnCount + s] : untouched;
-            ASSERT_EQ(moved[s * stride + i], expected) << "column " << s << ", row " << i;
+        for (const std::size_t firstRow : {std::size_t{0}, kRows, 2 * kRows}) {  // each group of the block
+          const std::vector<double> moved = movedColumns(stage, columnCount, begin, end, stride, firstRow, untouched);
+          for (std::size_t s = 0; s < columnCount; ++s) {
+            for (std::size_t i = 0; i < stride; ++i) {
+              const bool written = s >= begin && s < end && i >= firstRow && i < firstRow + kRows;
+              const double expected = written ? stage[(i - firstRow) * columnCount + s] : untouched;
+              ASSERT_EQ(moved[s * stride + i], expected) << "column " << s << ", row " << i << ", group from row " << firstRow;
+            }
           }
         }
       }

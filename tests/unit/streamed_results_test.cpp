@@ -503,9 +503,9 @@ TEST(StreamedResults, ASinkThatKeepsBlocksGetsThemWholeFromTwoStorages) {
   EXPECT_EQ(sink.flowEnds, inMemory.recording().pipeEnds[0].flowEnd);
 }
 
-// Alongside, the blocks go to the file's thread as copies and are written there while the run steps
-// (results_writer.cpp); written on the run's thread instead, they make the same bytes: the rig, one
-// pipe, runs on one thread either way.
+// Alongside, the blocks are written on the file's thread from the recorder's two storages while the
+// run steps (results_writer.cpp); written on the run's thread instead, they make the same bytes: the
+// rig, one pipe, runs on one thread either way.
 TEST(StreamedResults, BlocksWrittenAlongsideTheRunAreTheBlocksWrittenOnItsThread) {
   const fs::path directory = scratchDirectory("blocks_alongside");
   std::string bytes[2];
