@@ -52,6 +52,7 @@ add_library(surge
   src/io/yaml_loader.cpp
   src/io/results_writer.cpp
   src/io/file_thread.cpp
+  src/io/storage_exchange.cpp
   src/io/results_file.cpp
   src/io/summary_writer.cpp
   src/model/network_definition.cpp

@@ -9,17 +9,16 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <condition_variable>
 #include <cstring>
 #include <exception>
 #include <fstream>
 #include <memory>
-#include <mutex>
 #include <system_error>
 #include <vector>
 
 #include "io/file_thread.hpp"
 #include "io/results_file.hpp"
+#include "io/storage_exchange.hpp"
 #include "simulation/recorder.hpp"
 #include "util/stopwatch.hpp"
 
@@ -131,14 +130,9 @@ struct StreamedRunOutputs::State {
   fs::path createdDirectory{};
   std::unique_ptr<ResultsFile> file{};
   double creationSeconds = 0.0;  // written by whichever thread creates the file
-  // The sample storages the file's thread has handed back (takeSamples), and how many it holds in
-  // all, handed back or not; guarded by storageMutex. Declared before the thread, whose tasks hand
-  // their storages back here also when they are dropped unrun.
-  std::mutex storageMutex{};
-  std::condition_variable storageHandedBack{};
-  std::vector<std::shared_ptr<SampleStorage>> handedBackStorages{};
-  std::size_t heldStorages = 0;
-  double storageWaitSeconds = 0.0;  // the run's time waiting for a storage, in s
+  // Which storage of the recorder's blocks of series the run fills next (takeSamples). Declared
+  // before the thread, whose tasks hand their storages back to it, also when they are dropped unrun.
+  StorageExchange storages{};
   // The thread that creates the file and writes its blocks (FileWork::alongside); declared
   // after `file`, which its tasks use, so that it is stopped first.
   std::unique_ptr<FileThread> fileThread{};
@@ -150,29 +144,6 @@ struct StreamedRunOutputs::State {
     if (fileThread) fileThread->finish();
     return *file;
   }
-
-  // A storage of a block handed to the file's thread, which it holds until the task is done with
-  // it: run (written, or failed, the failure then surfacing at the next block or the commit) or
-  // dropped unrun after a failure. Then the storage is handed back, so that a run waiting for it
-  // never waits for ever. The task's copies share one.
-  class HeldStorage {
-   public:
-    HeldStorage(State& state, std::shared_ptr<SampleStorage> storage) : state_(state), storage_(std::move(storage)) {}
-    ~HeldStorage() {
-      if (!storage_) return;
-      std::lock_guard<std::mutex> lock(state_.storageMutex);
-      state_.handedBackStorages.push_back(std::move(storage_));  // room for both reserved: does not throw
-      state_.storageHandedBack.notify_one();
-    }
-    // The task was never queued: the storage stays the recorder's, not handed back.
-    void keep() { storage_.reset(); }
-    HeldStorage(const HeldStorage&) = delete;
-    HeldStorage& operator=(const HeldStorage&) = delete;
-
-   private:
-    State& state_;
-    std::shared_ptr<SampleStorage> storage_;
-  };
 
   // Whether `bytes` of block go to the file's thread (as a copy) rather than being written here.
   bool copies(std::size_t bytes) const { return fileThread && bytes <= kQueuedCopiesLimitBytes; }
@@ -207,7 +178,6 @@ void StreamedRunOutputs::start(const TimeStepPlan& plan, FileWork work) {
   state.timeStep = plan.dt;
   state.plannedSteps = plan.steps;
   state.layout = recordingLayout(*state.network, plan);
-  state.handedBackStorages.reserve(2);  // the most there are (takeSamples)
   try {
     reportingOutputErrors(state.paths, [&] {
       state.createdDirectory = createDirectories(state.directory);
@@ -361,33 +331,12 @@ std::shared_ptr<SampleStorage> StreamedRunOutputs::takeSamples(const SampleBlock
     appendSamples(block);
     return storage;
   }
+  // Written from the recorder's own storage: no copy. When the task cannot be queued, the storage
+  // stays the recorder's, with its rows.
+  std::shared_ptr<SampleStorage> next;
   reportingOutputErrors(state.paths, [&] {
-    // Written from the recorder's own storage: no copy, and no bytes counted against the copies'
-    // limit (there are at most two storages). When submit throws, the task was not queued and the
-    // storage is still the recorder's alone: it is not handed back (the recorder keeps it, with its
-    // rows, and a later block must not be given it while the recorder fills it).
-    auto held = std::make_shared<State::HeldStorage>(state, std::move(storage));
-    try {
-      state.fileThread->submit([&state, block, held] { state.file->appendSamples(block); }, 0);
-    } catch (...) {
-      held->keep();
-      throw;
-    }
+    next = state.storages.exchange(*state.fileThread, std::move(storage), [&state, block] { state.file->appendSamples(block); });
   });
-  // Only this thread counts them (a storage is handed back under the lock, whenever its task ends).
-  std::unique_lock<std::mutex> lock(state.storageMutex);
-  ++state.heldStorages;
-  // The storage to fill next: one handed back, or, when the file's thread holds only this block,
-  // none (the recorder makes its second); else the one it is writing, once written.
-  if (state.handedBackStorages.empty() && state.heldStorages == 1) return nullptr;
-  if (state.handedBackStorages.empty()) {
-    Stopwatch waiting;
-    state.storageHandedBack.wait(lock, [&state] { return !state.handedBackStorages.empty(); });
-    state.storageWaitSeconds += waiting.seconds();
-  }
-  std::shared_ptr<SampleStorage> next = std::move(state.handedBackStorages.back());
-  state.handedBackStorages.pop_back();
-  --state.heldStorages;
   return next;
 }
 
@@ -426,9 +375,9 @@ void StreamedRunOutputs::commit() {
     Simulation& simulation = *state.simulation;
     simulation.noteStageSeconds("results_file_create", state.creationSeconds);
     simulation.noteStageSeconds("results_file_wait",
-                                (state.fileThread ? state.fileThread->waitedSeconds() : 0.0) + state.storageWaitSeconds);
+                                (state.fileThread ? state.fileThread->waitedSeconds() : 0.0) + state.storages.waitedSeconds());
     state.fileThread.reset();  // idle now (if there was one): the rest is written here
-    state.handedBackStorages.clear();  // a block of series the recorder no longer needs (up to 128 MiB)
+    state.storages.release();  // a block of series the recorder no longer needs (up to 128 MiB)
     Stopwatch stopwatch;
     file.finish(simulation.recording());  // recording() hands the last block on first
     state.file.reset();

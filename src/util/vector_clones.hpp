@@ -1,5 +1,5 @@
 // Hot loops compiled three times, for AVX-512, AVX2 and baseline x86-64, with the choice made once at
-// load time (GCC/Clang function multi-versioning). The loops are element-wise (reductions keep a
+// load time (GCC function multi-versioning). The loops are element-wise (reductions keep a
 // fixed lane order written in the source) and built with -ffp-contract=off, so every clone rounds
 // every operation the same way: results are bitwise identical whichever runs (the golden tests hold
 // on any machine), only the speed differs. AVX-512 halves the instructions again on machines that
@@ -9,7 +9,9 @@
 // that a test can run each one (util/instruction_set.hpp).
 #pragma once
 
-#if defined(SURGE_VECTOR_CLONES) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// GCC only: Clang (14, the fuzzing build of scripts/fuzz.sh) refuses target_clones on function
+// templates, which some hot loops are; its builds run the baseline loop, with the same results.
+#if defined(SURGE_VECTOR_CLONES) && defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define SURGE_HOT_LOOP __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define SURGE_HOT_LOOP
