@@ -7,14 +7,12 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <exception>
 #include <fstream>
 #include <memory>
 #include <system_error>
-#include <vector>
 
 #include "io/file_thread.hpp"
 #include "io/results_file.hpp"
@@ -109,11 +107,10 @@ void writeRunOutputs(const Simulation& simulation, const std::string& directory)
   }
 }
 
-// Copies of blocks on their way to the file's thread (profile blocks, and sample blocks handed to
-// appendSamples directly, as replayRecording does; the recorder's sample blocks go with their own
-// storage, takeSamples) may hold this much memory before the run's thread waits for that thread's
-// writes; a larger block is written on the run's thread (its copy would double the largest buffer
-// of a large network, for a write that is short beside the steps that fill such a block).
+// Copies of profile blocks on their way to the file's thread (the recorder's sample blocks go with
+// their own storage, takeSamples) may hold this much memory before the run's thread waits for that
+// thread's writes; a larger block is written on the run's thread (its copy would double the largest
+// buffer of a large network, for a write that is short beside the steps that fill such a block).
 constexpr std::size_t kQueuedCopiesLimitBytes = std::size_t{64} << 20;
 
 struct StreamedRunOutputs::State {
@@ -290,39 +287,12 @@ StreamedRunOutputs::~StreamedRunOutputs() {
   if (!state_->committed) state_->discard();
 }
 
-// A block handed on here is valid only during the call (recording_sink.hpp): for the file's thread
-// its stored columns are copied, packed (rowCapacity = rows), with its map from series to column,
-// into memory the task owns. The recorder's own blocks come by takeSamples, without a copy; this is
-// for other callers (replayRecording) and for the run's thread when there is no file thread.
+// A block handed on here is valid only during the call (recording_sink.hpp), so it is written
+// before the call returns, once the file's thread (if any) has done its work. The recorder's own
+// blocks come by takeSamples, written on that thread from their own storage; this is the run's
+// thread's path when there is no file thread, and the path of other callers (replayRecording).
 void StreamedRunOutputs::appendSamples(const SampleBlock& block) {
-  reportingOutputErrors(state_->paths, [&] {
-    State& state = *state_;
-    const std::size_t series = SampleBlock::seriesCount(block.nodes, block.pipes, block.probes, block.inlineValves);
-    // The block's stored columns, packed (rowCapacity = rows), with its map from series to column:
-    // a pipe end's head shares its node's column (recorder.hpp), and the copy keeps it so.
-    std::size_t columns = series;
-    if (block.columns) columns = 1 + *std::max_element(block.columns, block.columns + series);
-    const std::size_t doubles = columns * block.rows;
-    const std::size_t bytes = doubles * sizeof(double) + (block.columns ? series * sizeof(std::size_t) : 0);
-    if (!state.copies(bytes)) {
-      state.fileWithEveryBlock().appendSamples(block);
-      return;
-    }
-    std::shared_ptr<double[]> values(new double[doubles]);
-    for (std::size_t c = 0; c < columns; ++c) {
-      std::memcpy(values.get() + c * block.rows, block.values + c * block.rowCapacity, block.rows * sizeof(double));
-    }
-    std::shared_ptr<std::size_t[]> columnOfSeries;
-    if (block.columns) {
-      columnOfSeries.reset(new std::size_t[series]);
-      std::copy(block.columns, block.columns + series, columnOfSeries.get());
-    }
-    SampleBlock copy = block;
-    copy.rowCapacity = block.rows;
-    copy.values = values.get();
-    copy.columns = columnOfSeries.get();
-    state.fileThread->submit([&state, copy, values, columnOfSeries] { state.file->appendSamples(copy); }, bytes);
-  });
+  reportingOutputErrors(state_->paths, [&] { state_->fileWithEveryBlock().appendSamples(block); });
 }
 
 std::shared_ptr<SampleStorage> StreamedRunOutputs::takeSamples(const SampleBlock& block, std::shared_ptr<SampleStorage> storage) {

@@ -100,6 +100,20 @@ static std::vector<std::size_t> sampleColumns(const NetworkDefinition& network, 
   return columns;
 }
 
+// The sample columns a recorder of `layout` stores (Recorder::columnOfSeries_): the time, the node
+// heads, each pipe's two end flows (its end heads are its nodes' columns), and two per probe and per
+// inline valve.
+static std::size_t storedColumnsOf(const Recording& layout) {
+  return 1 + layout.nodeHead.size() + 2 * layout.pipeEnds.size() + 2 * layout.probes.size() + 2 * layout.inlineValves.size();
+}
+
+// Doubles from one column of a block to the next: its rows rounded up to whole staged groups, so
+// that each group of a column is whole 64-byte lines (Recorder::columnStride_).
+static std::size_t columnStrideFor(std::size_t rowsPerBlock) {
+  constexpr std::size_t group = Recorder::stagedRowsPerGroup();
+  return (rowsPerBlock + group - 1) / group * group;
+}
+
 Recording recordingLayout(const NetworkDefinition& network, const TimeStepPlan& plan) {
   Recording r;
   r.sampleStride = strideFor(network.outputs.samplingInterval, plan.dt);
@@ -159,12 +173,9 @@ Recording recordingLayout(const NetworkDefinition& network, const TimeStepPlan& 
     r.inlineValves.push_back(std::move(valve));
   }
   r.plannedSamples = plannedRowsOf(plan.steps, r.sampleStride);
-  // Rows per block from the columns stored (a pipe end's head is its node's column, Recorder), so
-  // that the two storages a run streaming to a thread of its own alternates between
-  // (RecordingSink::takeSamples) stay within the budget together.
-  const std::size_t series = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), r.probes.size(), r.inlineValves.size());
-  const std::size_t columns = series - 2 * network.pipes.size();
-  r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), kSampleStorages * columns * sizeof(double), r.plannedSamples);
+  // Rows per block from the columns stored, so that the two storages a run streaming to a thread of
+  // its own alternates between (RecordingSink::takeSamples) stay within the budget together.
+  r.sampleRowsPerBlock = rowsPerBlock(sizeof(double), kSampleStorages * storedColumnsOf(r) * sizeof(double), r.plannedSamples);
   std::size_t widestProfile = 0, profilePoints = 0;
   for (const Recording::Profile& profile : r.profiles) {
     widestProfile = std::max(widestProfile, profile.position.size());
@@ -180,19 +191,15 @@ Recording recordingLayout(const NetworkDefinition& network, const TimeStepPlan& 
 }
 
 bool Recorder::streamsColumnsOf(const Recording& layout) {
-  const std::size_t columns = 1 + layout.nodeHead.size() + 2 * layout.pipeEnds.size() + 2 * layout.probes.size() +
-                              2 * layout.inlineValves.size();
-  const std::size_t stride = (layout.sampleRowsPerBlock + kStagedRows - 1) / kStagedRows * kStagedRows;
-  return columns * stride * sizeof(double) >= kSmallestStreamedBlockBytes;
+  return storedColumnsOf(layout) * columnStrideFor(layout.sampleRowsPerBlock) * sizeof(double) >= kSmallestStreamedBlockBytes;
 }
 
 Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) : recording_(recordingLayout(network, plan)) {
   const Recording& r = recording_;
   lastStep_ = plan.steps;
-  seriesCount_ = SampleBlock::seriesCount(network.nodes.size(), network.pipes.size(), r.probes.size(), r.inlineValves.size());
-  columnCount_ = seriesCount_ - 2 * network.pipes.size();
+  columnCount_ = storedColumnsOf(r);
   columnOfSeries_ = std::make_shared<const std::vector<std::size_t>>(sampleColumns(network, r));
-  columnStride_ = (r.sampleRowsPerBlock + kStagedRows - 1) / kStagedRows * kStagedRows;
+  columnStride_ = columnStrideFor(r.sampleRowsPerBlock);
   useSampleStorage(newSampleStorage());
   streamsColumns_ = kStreamsColumns && streamsColumnsOf(r);
   stage_.assign(kStagedRows * columnCount_, 0.0);

@@ -118,7 +118,7 @@ class Recorder {
   // heads, each pipe's flowStart and flowEnd, then the probes and inline valves as in SampleBlock.
   // Tested bit for bit against the segments' own end heads at every step
   // (ShippedNetwork.PipeEndHeadsAreTheirNodesHeadsAtEveryStep, tests/verification/shipped_networks_test.cpp).
-  std::size_t seriesCount_ = 0, columnCount_ = 0;
+  std::size_t columnCount_ = 0;
   // [series] → column; shared with every storage (SampleStorage::columns), so that a block a sink
   // keeps stays whole after the recorder is gone.
   std::shared_ptr<const std::vector<std::size_t>> columnOfSeries_;

@@ -481,27 +481,27 @@ TEST(InvalidInputCommandLine, NonPositiveSamplingIntervalIsAUsageError) {
   }
 }
 
+// `surge run` of the case `name` into a directory that does not exist yet: exit 1 with an error
+// that starts `path:where error: ` + `what`, and no directory left behind.
+void expectRunFailsAndLeavesNoDirectory(const std::string& name, const std::string& where, const std::string& what) {
+  const TemporaryDirectory parent("run_" + name);
+  const fs::path out = parent.path() / "out";
+  const std::string path = casePath(name);
+  const CommandResult result = runSurge("run " + quoted(path) + " --quiet --out " + quoted(out.string()));
+  EXPECT_EQ(result.exitStatus, 1) << result.standardError;
+  EXPECT_NE(result.standardError.find(path + ":" + where + " error: " + what), std::string::npos) << result.standardError;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // A network that loads but cannot be set up (here its steady state: the inline valve would need
 // flow uphill) fails after `surge run` has started results.h5 on its own thread: exit 1 with the
 // error, and neither the file nor the directory it created is left.
 TEST(InvalidInputCommandLine, RunOfANetworkThatCannotBeSetUpExitsOneAndLeavesNothing) {
-  const TemporaryDirectory parent("run_setup");
-  const fs::path out = parent.path() / "out";
-  const std::string path = casePath("inline_valve_flow_uphill.yaml");
-  const CommandResult result = runSurge("run " + quoted(path) + " --quiet --out " + quoted(out.string()));
-  EXPECT_EQ(result.exitStatus, 1) << result.standardError;
-  EXPECT_NE(result.standardError.find(path + ":8:5: error: inline valve 'valve'"), std::string::npos) << result.standardError;
-  EXPECT_FALSE(fs::exists(out));
+  expectRunFailsAndLeavesNoDirectory("inline_valve_flow_uphill.yaml", "8:5:", "inline valve 'valve'");
 }
 
 TEST(InvalidInputCommandLine, RunOfABadFileDoesNotCreateTheOutputDirectory) {
-  const TemporaryDirectory parent("run_parent");
-  const fs::path out = parent.path() / "out";
-  const std::string path = casePath("multiple_errors.yaml");
-  const CommandResult result = runSurge("run " + quoted(path) + " --quiet --out " + quoted(out.string()));
-  EXPECT_EQ(result.exitStatus, 1) << result.standardError;
-  EXPECT_NE(result.standardError.find(path + ":13:5: error: "), std::string::npos) << result.standardError;
-  EXPECT_FALSE(fs::exists(out));
+  expectRunFailsAndLeavesNoDirectory("multiple_errors.yaml", "13:5:", "");
 }
 
 }  // namespace
