@@ -30,7 +30,7 @@ PipeDefinition seedPipe(int reaches) {
 }
 
 void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const FrictionDefinition& friction,
-                    int reaches) {
+                    int reaches, bool stretches = true) {
   const FluidDefinition fluid;
   const double dx = 0.02, dt = dx / pipe.waveSpeed, flow = 7.17e-5;
   const double area = std::numbers::pi * pipe.diameter * pipe.diameter / 4.0;
@@ -40,6 +40,7 @@ void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const F
   parameters.reaches = reaches;
   parameters.impedance = pipe.waveSpeed / (fluid.gravity * area);
   parameters.steadyFriction = built.steady;
+  parameters.stretches = stretches;
   MocSegment segment(parameters, std::move(built.unsteady), 46.14, 46.0, flow);
   // Ends alternate between two states so the flow keeps changing (the history terms see real work).
   const EndState start{46.14, -flow}, ends[2] = {{46.0, flow}, {60.0, 0.5 * flow}};
@@ -74,6 +75,17 @@ void mocConvolution10(benchmark::State& state) {
 BENCHMARK(mocConvolution10)->Name("BM_MocConvolution10Terms")->Arg(200)->Arg(761)->Arg(10000)->ArgName("reaches");
 
 BENCHMARK(mocInterior)->Name("BM_MocInterior")->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {761, 10000}})->ArgNames({"model", "reaches"});
+
+// The same step in stretches (MocSegment::advanceInStretches) and as one pass of each stage over the
+// whole pipe, in one binary: quasi-steady λ alone, the 10-term convolution, Vardy–Brown.
+void mocStretches(benchmark::State& state) {
+  const int reaches = static_cast<int>(state.range(1));
+  FrictionDefinition friction;
+  friction.model = kModels[state.range(0)];
+  if (friction.model == FrictionModel::zielke) friction.weights = "kagawa";
+  runMocInterior(state, seedPipe(reaches), friction, reaches, state.range(2) != 0);
+}
+BENCHMARK(mocStretches)->Name("BM_MocStretches")->ArgsProduct({{2, 3, 4}, {761, 10000}, {0, 1}})->ArgNames({"model", "reaches", "stretches"});
 
 // The reference rig, test 1 (dx = 0.02 m, 1 s, MOC): set-up and run, no file output, per model.
 void referenceRun(benchmark::State& state) {

@@ -232,9 +232,13 @@ ConvolutionFriction::UpdateFunction convolutionUpdateFor(InstructionSet set) {
 
 }  // namespace
 
+void ConvolutionFriction::updatePoints(int begin, int end, const double* flowNew, const double* flowOld, bool backward) {
+  update_(terms_, end - begin, stride_, decay_.data(), gain_.data(), flowNew + begin, flowOld + begin,
+          state_.data() + begin, headLoss_.data() + begin, lossPerFlow_, backward);
+}
+
 void ConvolutionFriction::update(const double* flowNew, const double* flowOld) {
-  update_(terms_, points_, stride_, decay_.data(), gain_.data(), flowNew, flowOld, state_.data(), headLoss_.data(), lossPerFlow_,
-          reversed_);
+  updatePoints(0, points_, flowNew, flowOld, reversed_);
   reversed_ = !reversed_;
 }
 

@@ -49,6 +49,10 @@ class ConvolutionFriction final : public UnsteadyFriction {
   std::string describe() const override;
   int terms() const { return terms_; }
 
+  // The update of points [begin, end) only, last to first if `backward`: for a segment that updates
+  // its friction a stretch of points at a time, while the stretch's flows are in L1 (MocSegment).
+  void updatePoints(int begin, int end, const double* flowNew, const double* flowOld, bool backward);
+
   // One version of the update (terms, points, the state's row stride, a_k, b_k, new flows, old flows, z, loss, scale,
   // whether the points go last to first).
   using UpdateFunction = void (*)(int, int, std::size_t, const double*, const double*, const double*, const double*,

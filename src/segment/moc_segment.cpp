@@ -1,6 +1,7 @@
 // MOC interior update and end relations.
 #include "segment/moc_segment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -16,6 +17,9 @@ MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<U
   flow_.assign(n + 1, flow);
   nextHead_ = head_;
   nextFlow_ = flow_;
+  convolution_ = dynamic_cast<ConvolutionFriction*>(unsteadyFriction_.get());
+  inStretches_ = parameters.stretches &&
+                 (convolution_ != nullptr || (parameters.steadyFriction.kind == SteadyFrictionKind::quasi && n - 1 > kStretchPoints));
   if (parameters.steadyFriction.kind == SteadyFrictionKind::quasi) frictionImpedance_.assign(n + 1, 0.0);
   chooseInteriorKernel();
 }
@@ -54,16 +58,12 @@ void MocSegment::settleEnvelope() {
 void MocSegment::advance(const EndState& start, const EndState& end) {
   double quadratic = 0.0, linear = 0.0;
   const double* F = nullptr;
-  const double* Q = flow_.data();
   parameters_.steadyFriction.visit([&](const auto& steady) {
     using Steady = std::decay_t<decltype(steady)>;
     if constexpr (std::is_same_v<Steady, FrozenSteadyFriction>) {
       quadratic = steady.quadratic, linear = steady.linear;
     } else if constexpr (std::is_same_v<Steady, QuasiSteadyFriction>) {
-      // Quasi-steady λ costs a table lookup: once per point, not once per characteristic foot.
-      quasiSteadyImpedance(parameters_.reaches + 1, steady.scale, steady.reynoldsPerFlow, steady.table->values(),
-                           steady.table->slopes(), Q, frictionImpedance_.data());
-      F = frictionImpedance_.data();
+      F = frictionImpedance_.data();  // filled by frictionImpedanceOf before the kernel reads it
     }
   });
   // With an envelope, one step leaves the interior's extremes alone and the next folds in both levels.
@@ -72,23 +72,90 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
     if (envelopeOwed_) interior = interiorWithEnvelope_;
     envelopeOwed_ = !envelopeOwed_;
   }
-  interior(parameters_.reaches, parameters_.impedance, quadratic, linear, head_.data(), Q,
-           unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, nextHead_.data(), nextFlow_.data(),
-           highest_, lowest_);
+  // The ends first: the convolution's update may reach them inside the interior's sweep.
   const int n = parameters_.reaches;
   nextHead_[0] = start.head;
   nextFlow_[0] = -start.inflow;
   nextHead_[n] = end.head;
   nextFlow_[n] = end.inflow;
+  if (inStretches_) {
+    advanceInStretches(interior, quadratic, linear, F);
+  } else {
+    frictionImpedanceOf(0, n + 1);
+    interior(n, parameters_.impedance, quadratic, linear, head_.data(), flow_.data(),
+             unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, nextHead_.data(), nextFlow_.data(),
+             highest_, lowest_);
+  }
+  if (unsteadyFriction_ && !(inStretches_ && convolution_)) unsteadyFriction_->update(nextFlow_.data(), flow_.data());
   if (highest_) {
     for (const int i : {0, n}) {
       highest_[i] = nextHead_[i] > highest_[i] ? nextHead_[i] : highest_[i];
       lowest_[i] = nextHead_[i] < lowest_[i] ? nextHead_[i] : lowest_[i];
     }
   }
-  if (unsteadyFriction_) unsteadyFriction_->update(nextFlow_.data(), flow_.data());
   head_.swap(nextHead_);
   flow_.swap(nextFlow_);
+}
+
+void MocSegment::frictionImpedanceOf(int begin, int end) {
+  if (parameters_.steadyFriction.kind != SteadyFrictionKind::quasi || end <= begin) return;
+  // Quasi-steady λ costs a table lookup: once per point, not once per characteristic foot.
+  const QuasiSteadyFriction& steady = parameters_.steadyFriction.quasi;
+  quasiSteadyImpedance(end - begin, steady.scale, steady.reynoldsPerFlow, steady.table->values(), steady.table->slopes(),
+                       flow_.data() + begin, frictionImpedance_.data() + begin);
+}
+
+// Stretch by stretch: the quasi-steady impedances the stretch reads and has not had yet, the kernel
+// on points offset + 1 … offset + count, then the convolution's history of the points whose old
+// Δx·J_u no stretch still reads. A stretch reads F and J_u one point beyond each of its ends, so
+// going forward the update stops at the next stretch's first foot, offset + count; going backward it
+// starts 8 points into the stretch just done (past the foot at offset + 1 that the stretch below
+// reads, and on a whole cache line). Each point's F and update are its own and the kernel's pairs
+// are those of the whole pipe (kStretchPoints is a multiple of 16), so the values are the same bits
+// as the lookup, the interior and the update each over the whole pipe
+// (tests/unit/moc_stretches_test.cpp).
+void MocSegment::advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F) {
+  const int n = parameters_.reaches, interiorPoints = n - 1;
+  const double* H = head_.data();
+  const double* Q = flow_.data();
+  const double* J = unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr;
+  double* Hn = nextHead_.data();
+  double* Qn = nextFlow_.data();
+  auto stretch = [&](int offset, int count) {
+    interior(count + 1, parameters_.impedance, quadratic, linear, H + offset, Q + offset, J ? J + offset : nullptr,
+             F ? F + offset : nullptr, Hn + offset, Qn + offset, highest_ ? highest_ + offset : nullptr,
+             lowest_ ? lowest_ + offset : nullptr);
+  };
+  auto updateHistory = [&](int begin, int end) {
+    if (convolution_) convolution_->updatePoints(begin, end, Qn, Q, backward_);
+  };
+  if (interiorPoints <= 0) {
+    updateHistory(0, n + 1);
+  } else if (!backward_) {
+    int updated = 0, looked = 0;  // history updated below `updated`, F looked up below `looked`
+    for (int offset = 0; offset < interiorPoints; offset += kStretchPoints) {
+      const int count = std::min(kStretchPoints, interiorPoints - offset);
+      const int feet = offset + count + 2;  // F up to the stretch's last foot, offset + count + 1
+      frictionImpedanceOf(looked, feet);
+      looked = feet;
+      stretch(offset, count);
+      const int through = offset + count == interiorPoints ? n + 1 : offset + count;
+      updateHistory(updated, through);
+      updated = through;
+    }
+  } else {
+    int updated = n + 1, looked = n + 1;  // history updated and F looked up from these points on
+    for (int offset = (interiorPoints - 1) / kStretchPoints * kStretchPoints; offset >= 0; offset -= kStretchPoints) {
+      frictionImpedanceOf(offset, looked);  // down to the stretch's first foot, offset
+      looked = offset;
+      stretch(offset, std::min(kStretchPoints, interiorPoints - offset));
+      // (A last stretch of fewer than 7 points leaves its history to the stretch below.)
+      const int from = offset == 0 ? 0 : std::min(offset + 8, updated);
+      updateHistory(from, updated);
+      updated = from;
+    }
+  }
+  backward_ = !backward_;
 }
 
 }  // namespace surge

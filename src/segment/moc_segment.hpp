@@ -21,6 +21,9 @@ struct MocSegmentParameters {
   int reaches = 1;
   double impedance = 0.0;  // B, s/m²
   SteadyFriction steadyFriction;
+  // Whether a step may go in stretches (MocSegment::inStretches_). Off, every step is one pass of
+  // each stage over the whole pipe: the same bits, for the tests and benchmarks that compare the two.
+  bool stretches = true;
 };
 
 class MocSegment final : public PipeSegment {
@@ -56,6 +59,10 @@ class MocSegment final : public PipeSegment {
  private:
   // The interior kernel for this pipe's friction and envelope, on the widest instruction set.
   void chooseInteriorKernel();
+  // The lookup, the interior and the convolution's update a stretch of points at a time (below).
+  void advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F);
+  // Quasi-steady friction: F at points [begin, end) from the old level's flows; otherwise nothing.
+  void frictionImpedanceOf(int begin, int end);
   double unsteadyLossAt(int point) const {
     return unsteadyFriction_ ? unsteadyFriction_->headLoss()[point] : 0.0;
   }
@@ -69,6 +76,18 @@ class MocSegment final : public PipeSegment {
   MocInteriorKernel interior_ = nullptr;               // without the envelope
   MocInteriorKernel interiorWithEnvelope_ = nullptr;   // folding in two levels, when tracked
   bool envelopeOwed_ = false;  // the current level's interior heads are not in the extremes yet
+  // A step in stretches of kStretchPoints points: each stretch's quasi-steady lookup, its interior,
+  // and the convolution's update of the points behind it, while their flows are still in L1; every
+  // other step from the last stretch to the first, so that it starts on what the step before ended
+  // on (docs/performance.md §Kernels). For a pipe with convolution friction, and for a quasi-steady
+  // pipe longer than one stretch; other pipes fit in L1 whole and take one pass of each.
+  bool inStretches_ = false;
+  bool backward_ = false;
+  ConvolutionFriction* convolution_ = nullptr;  // the unsteady friction when it is a convolution
+  // 256 points: a stretch's history (10 terms: 20 KB) and the six arrays of its interior (12 KB)
+  // fit in a 48 KB L1 together; 128 and 512 were no faster on the rig's pipe. A multiple of 16, so
+  // that the kernel pairs the points as it does on the whole pipe.
+  static constexpr int kStretchPoints = 256;
 };
 
 }  // namespace surge
