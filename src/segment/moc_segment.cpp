@@ -18,8 +18,8 @@ MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<U
   nextHead_ = head_;
   nextFlow_ = flow_;
   convolution_ = dynamic_cast<ConvolutionFriction*>(unsteadyFriction_.get());
-  inStretches_ = parameters.stretches &&
-                 (convolution_ != nullptr || (parameters.steadyFriction.kind == SteadyFrictionKind::quasi && n - 1 > kStretchPoints));
+  inStretches_ = parameters.stretches && n - 1 > kStretchPoints &&
+                 (convolution_ != nullptr || parameters.steadyFriction.kind == SteadyFrictionKind::quasi);
   if (parameters.steadyFriction.kind == SteadyFrictionKind::quasi) frictionImpedance_.assign(n + 1, 0.0);
   chooseInteriorKernel();
 }

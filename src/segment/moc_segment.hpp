@@ -79,8 +79,9 @@ class MocSegment final : public PipeSegment {
   // A step in stretches of kStretchPoints points: each stretch's quasi-steady lookup, its interior,
   // and the convolution's update of the points behind it, while their flows are still in L1; every
   // other step from the last stretch to the first, so that it starts on what the step before ended
-  // on (docs/performance.md §Kernels). For a pipe with convolution friction, and for a quasi-steady
-  // pipe longer than one stretch; other pipes fit in L1 whole and take one pass of each.
+  // on (docs/performance.md §Kernels). For a pipe longer than one stretch with convolution friction
+  // or quasi-steady λ; a shorter one is one stretch anyway, and without either the interior is the
+  // only pass over the pipe.
   bool inStretches_ = false;
   bool backward_ = false;
   ConvolutionFriction* convolution_ = nullptr;  // the unsteady friction when it is a convolution
