@@ -129,10 +129,13 @@ void convolutionUpdateBaseline(int terms, int points, std::size_t stride, const 
 #if SURGE_INSTRUCTION_SET_VERSIONS
 // Blocks of kVectors × four (AVX2) or × eight (AVX-512) points run through all terms with ΔQ and the
 // running sums in registers, so each term-point costs one load and one store of z_k; then single
-// vectors, then the last points alone. Two vectors a block: each point's sum is a chain of `terms`
-// dependent multiply-adds, and two independent chains per block keep the multiply-add units busy
-// where one left them waiting on the chain's latency (0.96 → 0.84 ns per point with the history in
-// L1; docs/performance.md §Kernels). Every point still adds its terms in order k = 0, 1, …, so the
+// vectors, then the last points alone. Several vectors a block: each point's sum is a chain of
+// `terms` dependent multiply-adds (4 cycles each), and independent chains side by side keep the two
+// multiply-add units busy where one left them waiting on the chain's latency (two vectors: 0.96 →
+// 0.84 ns per point with the history in L1; four, 2026-12-17: 0.94 → 0.88 ns there and 2.42–2.48 →
+// 2.33–2.38 ns a node-step on the rig's pipe for AVX-512, 1.34–1.37 → 1.14–1.18 ns and 2.49–2.52 →
+// 2.28–2.29 ns at 200 reaches for AVX2, the same at 761; docs/performance.md §Kernels). Every point
+// still adds its terms in order k = 0, 1, …, so the
 // blocking changes no bit. Written with intrinsics, once per instruction set: one generic body over
 // eight-lane arrays with std::fma per lane, tried for all versions, kept the lanes in memory (5.5
 // against 3.0 ns per node-step).
@@ -165,15 +168,15 @@ __attribute__((target("avx2,fma"))) void convolutionUpdateAvx2Fma(int terms, int
                                                                   const double* __restrict flowOld,
                                                                   double* __restrict state, double* __restrict loss,
                                                                   double scale, bool reversed) {
-  const SweepBlocks blocks(points, 8, 4);
+  const SweepBlocks blocks(points, 16, 4);
   if (!reversed) {
-    for (int j = 0; j < blocks.wideEnd; j += 8) convolutionBlockAvx2Fma<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = 0; j < blocks.wideEnd; j += 16) convolutionBlockAvx2Fma<4>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
     for (int j = blocks.wideEnd; j < blocks.narrowEnd; j += 4) convolutionBlockAvx2Fma<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
     for (int j = blocks.narrowEnd; j < points; ++j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
   } else {
     for (int j = points - 1; j >= blocks.narrowEnd; --j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
     for (int j = blocks.narrowEnd - 4; j >= blocks.wideEnd; j -= 4) convolutionBlockAvx2Fma<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
-    for (int j = blocks.wideEnd - 8; j >= 0; j -= 8) convolutionBlockAvx2Fma<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blocks.wideEnd - 16; j >= 0; j -= 16) convolutionBlockAvx2Fma<4>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
   }
 }
 
@@ -207,15 +210,15 @@ __attribute__((target("avx512f,avx2,fma"))) void convolutionUpdateAvx512(int ter
                                                                          double* __restrict state,
                                                                          double* __restrict loss, double scale,
                                                                          bool reversed) {
-  const SweepBlocks blocks(points, 16, 8);
+  const SweepBlocks blocks(points, 32, 8);
   if (!reversed) {
-    for (int j = 0; j < blocks.wideEnd; j += 16) convolutionBlockAvx512<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = 0; j < blocks.wideEnd; j += 32) convolutionBlockAvx512<4>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
     for (int j = blocks.wideEnd; j < blocks.narrowEnd; j += 8) convolutionBlockAvx512<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
     for (int j = blocks.narrowEnd; j < points; ++j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
   } else {
     for (int j = points - 1; j >= blocks.narrowEnd; --j) updatePoint<true>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
     for (int j = blocks.narrowEnd - 8; j >= blocks.wideEnd; j -= 8) convolutionBlockAvx512<1>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
-    for (int j = blocks.wideEnd - 16; j >= 0; j -= 16) convolutionBlockAvx512<2>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
+    for (int j = blocks.wideEnd - 32; j >= 0; j -= 32) convolutionBlockAvx512<4>(j, terms, stride, decay, gain, flowNew, flowOld, state, loss, scale);
   }
 }
 #endif
