@@ -129,9 +129,8 @@ void MocSegment::advanceInStretches(MocInteriorKernel interior, double quadratic
   auto updateHistory = [&](int begin, int end) {
     if (convolution_) convolution_->updatePoints(begin, end, Qn, Q, backward_);
   };
-  if (interiorPoints <= 0) {
-    updateHistory(0, n + 1);
-  } else if (!backward_) {
+  // inStretches_: interiorPoints > kStretchPoints, so there are at least two stretches.
+  if (!backward_) {
     int updated = 0, looked = 0;  // history updated below `updated`, F looked up below `looked`
     for (int offset = 0; offset < interiorPoints; offset += kStretchPoints) {
       const int count = std::min(kStretchPoints, interiorPoints - offset);
