@@ -80,9 +80,12 @@ template <bool kFused>
 typedef double PointBlock __attribute__((vector_size(64)));
 constexpr int kBlock = 8;
 
-// The blocks of a sweep over `points`: blocks of `wide` points from the first, then at most one of
-// `narrow`, then single points. A reversed sweep takes the same blocks last to first, so every point
-// is updated by the same code either way.
+// The blocks of a sweep over `points`: blocks of `wide` points from the first, then blocks of
+// `narrow` (up to wide / narrow − 1 of them), then single points. A reversed sweep takes the same
+// blocks last to first. A point may still go through a block in one sweep and alone in another (a
+// segment updating stretch by stretch splits the pipe elsewhere): the same bits, since the vector
+// multiply-adds and std::fma round alike, and the unfused baseline's a·b + c is never contracted
+// (-ffp-contract=off; tests/unit/convolution_test.cpp checks every size from 1 to 40 points).
 struct SweepBlocks {
   int wideEnd, narrowEnd;
   SweepBlocks(int points, int wide, int narrow)
@@ -134,9 +137,8 @@ void convolutionUpdateBaseline(int terms, int points, std::size_t stride, const 
 // multiply-add units busy where one left them waiting on the chain's latency (two vectors: 0.96 →
 // 0.84 ns per point with the history in L1; four, 2026-12-17: 0.94 → 0.88 ns there and 2.42–2.48 →
 // 2.33–2.38 ns a node-step on the rig's pipe for AVX-512, 1.34–1.37 → 1.14–1.18 ns and 2.49–2.52 →
-// 2.28–2.29 ns at 200 reaches for AVX2, the same at 761; docs/performance.md §Kernels). Every point
-// still adds its terms in order k = 0, 1, …, so the
-// blocking changes no bit. Written with intrinsics, once per instruction set: one generic body over
+// 2.28–2.29 ns at 200 reaches for AVX2, unchanged at 761; docs/performance.md §Kernels). Every
+// point still adds its terms in order k = 0, 1, …, so the blocking changes no bit. Written with intrinsics, once per instruction set: one generic body over
 // eight-lane arrays with std::fma per lane, tried for all versions, kept the lanes in memory (5.5
 // against 3.0 ns per node-step).
 template <int kVectors>

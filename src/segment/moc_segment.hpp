@@ -51,6 +51,8 @@ class MocSegment final : public PipeSegment {
   }
   // Folds in the current level's interior heads when the last step left them out.
   void settleEnvelope() override;
+  // Whether the steps go in stretches (inStretches_ below), for the test that compares the two.
+  bool stepsInStretches() const { return inStretches_; }
 
   const std::vector<double>& heads() const override { return head_; }
   const std::vector<double>& flows() const override { return flow_; }
@@ -86,7 +88,9 @@ class MocSegment final : public PipeSegment {
   bool backward_ = false;
   ConvolutionFriction* convolution_ = nullptr;  // the unsteady friction when it is a convolution
   // 256 points: a stretch's history (10 terms: 20 KB) and the six arrays of its interior (12 KB)
-  // fit in a 48 KB L1 together; 128 and 512 were no faster on the rig's pipe. A multiple of 16, so
+  // fit in a 48 KB L1 together; 128 and 512 were no faster on the rig's pipe. (Vardy–Brown's 20
+  // terms make 40 KB of history a stretch, which does not fit beside the rest; it still gained 13 %
+  // at 761 reaches, against 8 % for 10 terms.) A multiple of 16, so
   // that the kernel pairs the points as it does on the whole pipe.
   static constexpr int kStretchPoints = 256;
 };

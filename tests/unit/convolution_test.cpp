@@ -145,8 +145,8 @@ TEST(Convolution, ExponentialSumsAgainstTheExactZielkeConvolution) {
 
 
 // The update's versions (the state kept as z_k = y_k / b_k, updated with multiply-adds), on pipes of
-// 1 to 20 points (every remainder of the 4- and 8-point blocks, with 0, 1 and 2 blocks) and the rig's
-// 762, over random flow histories, at the rig's Δτ (a_k from 0.95 to 1) and at a stiff one (Δτ = 1e-4,
+// 1 to 40 points (every remainder of the 16- and 32-point blocks, with 0 and 1 blocks, and so every
+// number of 4- and 8-point blocks after them) and the rig's 762, over random flow histories, at the rig's Δτ (a_k from 0.95 to 1) and at a stiff one (Δτ = 1e-4,
 // nΔτ up to 35: a_k down to 6e-16).
 //  * Bit for bit against the same update written out per point in plain double, in the same term
 //    order: fused (std::fma) for the versions that fuse, a·b + c for the unfused baseline. This holds
@@ -164,7 +164,7 @@ TEST(Convolution, EveryVersionIsItsWrittenOutUpdateBitForBitAndTheRecursionToRou
   const int steps = 200;
   const InstructionSet sets[] = {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512};
   std::vector<int> pointCounts;
-  for (int points = 1; points <= 20; ++points) pointCounts.push_back(points);
+  for (int points = 1; points <= 40; ++points) pointCounts.push_back(points);
   pointCounts.push_back(762);
   double largestShareOfBound = 0.0;  // recorded: how far inside the bound the versions stay
   for (const double step : {1.6e-7, 1e-4}) {

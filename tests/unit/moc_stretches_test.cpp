@@ -1,7 +1,7 @@
-// A MOC pipe with convolution friction, or with quasi-steady λ and longer than one stretch, runs its
-// quasi-steady lookup, interior and convolution update stretch by stretch, every other step backward
-// (MocSegment::advanceInStretches). It must give the bits of one pass of each over the whole pipe,
-// which is what the same segment does with `stretches` off.
+// A MOC pipe of more than one stretch (256 interior points) with convolution friction or quasi-steady
+// λ runs its quasi-steady lookup, interior and convolution update stretch by stretch, every other
+// step backward (MocSegment::advanceInStretches). It must give the bits of one pass of each over the
+// whole pipe, which is what the same segment does with `stretches` off.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -15,6 +15,7 @@
 #include "friction/unsteady_friction.hpp"
 #include "segment/moc_segment.hpp"
 #include "surge/weighting.hpp"
+#include "util/instruction_set.hpp"
 
 namespace surge {
 namespace {
@@ -36,65 +37,89 @@ std::string caseName(int reaches, SteadyFrictionKind steady, Unsteady unsteady, 
 // instantaneous-acceleration model, on quasi-steady λ, a frozen law or none; 200 steps with end
 // states that change every step, so that the history and both directions see real work; with and
 // without the envelope, which the kernel updates per stretch too. Reaches around the 256-point
-// stretches and their 16-point blocks, and the rig's 761.
-TEST(MocStretches, GiveTheBitsOfOnePassOfEachStageOverTheWholePipe) {
-  const ExponentialSum weighting = *zielkeWeightingSet("kagawa");
+// stretches and their 16-point blocks (a last stretch of 1, 2, 6, 7, 8, 15, 16 and 17 points), and
+// the rig's 761. The convolution runs in every version this processor has (the interior kernel in
+// the selected one): a stretch's bounds split the pipe into other blocks of the update than the
+// whole pipe's, which must round alike. The envelope is compared at every step. One call, one case.
+void compareStretchedWithWhole(int reaches, SteadyFrictionKind steady, Unsteady unsteady, bool envelope,
+                               InstructionSet version) {
+  SCOPED_TRACE(caseName(reaches, steady, unsteady, envelope) + ", update " + instructionSetName(version));
   const double dimensionlessStep = 1.6e-7, impedance = 3.25e6, flow = 7.17e-5;
   const double dx = 0.02, waveSpeed = 1250.0, area = std::numbers::pi * 0.01 * 0.01;
-  const auto table = std::make_shared<const FrictionFactorTable>(0.05);
-  for (const int reaches : {1, 2, 3, 16, 17, 255, 256, 257, 258, 259, 264, 272, 273, 511, 512, 513, 761}) {
-    for (const SteadyFrictionKind steady : {SteadyFrictionKind::quasi, SteadyFrictionKind::frozen, SteadyFrictionKind::none}) {
+  static const auto table = std::make_shared<const FrictionFactorTable>(0.05);
+  MocSegmentParameters parameters;
+  parameters.reaches = reaches;
+  parameters.impedance = impedance;
+  parameters.steadyFriction.kind = steady;
+  parameters.steadyFriction.frozen = {1.2e9, 3e3};
+  parameters.steadyFriction.quasi = {2.0e3, 6.4e7, table};
+  const int points = reaches + 1;
+  auto friction = [&]() -> std::unique_ptr<UnsteadyFriction> {
+    switch (unsteady) {
+      case Unsteady::convolution:
+        return std::make_unique<ConvolutionFriction>(*zielkeWeightingSet("kagawa"), ConvolutionUpdate::exact_linear,
+                                                     dimensionlessStep, points, 0.37, version);
+      case Unsteady::instantaneous:
+        return std::make_unique<InstantaneousAccelerationFriction>(0.03, waveSpeed, dx, dx / waveSpeed, area, 9.81,
+                                                                   points);
+      case Unsteady::none: break;
+    }
+    return nullptr;
+  };
+  MocSegment stretched(parameters, friction(), 46.14, 46.0, flow);
+  parameters.stretches = false;
+  MocSegment whole(parameters, friction(), 46.14, 46.0, flow);
+  // The rule: more than one stretch, and a convolution or quasi-steady λ to run in them.
+  const bool expected =
+      reaches - 1 > 256 && (unsteady == Unsteady::convolution || steady == SteadyFrictionKind::quasi);
+  ASSERT_EQ(stretched.stepsInStretches(), expected);
+  ASSERT_FALSE(whole.stepsInStretches());
+  std::vector<double> extremes[4];
+  for (auto& values : extremes) values.assign(points, 46.0);
+  if (envelope) {
+    stretched.trackEnvelope(extremes[0].data(), extremes[1].data());
+    whole.trackEnvelope(extremes[2].data(), extremes[3].data());
+  }
+  std::mt19937_64 random(reaches);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int step = 0; step < 200; ++step) {
+    const EndState start{46.14 + unit(random), -flow * (1.0 + unit(random))};
+    const EndState end{46.0 + 10.0 * unit(random), flow * unit(random)};
+    stretched.advance(start, end);
+    whole.advance(start, end);
+    ASSERT_TRUE(sameBits(stretched.heads(), whole.heads())) << "heads, step " << step;
+    ASSERT_TRUE(sameBits(stretched.flows(), whole.flows())) << "flows, step " << step;
+    if (unsteady != Unsteady::none) {
+      const double* a = stretched.unsteadyFriction()->headLoss();
+      const double* b = whole.unsteadyFriction()->headLoss();
+      ASSERT_TRUE(sameBits({a, a + points}, {b, b + points})) << "unsteady loss, step " << step;
+    }
+    ASSERT_TRUE(sameBits(extremes[0], extremes[2]) && sameBits(extremes[1], extremes[3])) << "envelope, step " << step;
+  }
+  stretched.settleEnvelope();
+  whole.settleEnvelope();
+  EXPECT_TRUE(sameBits(extremes[0], extremes[2]) && sameBits(extremes[1], extremes[3])) << "envelope, settled";
+  // The run did something: the flow mid-pipe left its initial value.
+  EXPECT_NE(stretched.flows()[points / 2], flow);
+}
+
+TEST(MocStretches, GiveTheBitsOfOnePassOfEachStageOverTheWholePipe) {
+  std::vector<InstructionSet> versions;
+  for (const InstructionSet set : {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512}) {
+    if (instructionSetAvailable(set)) versions.push_back(set);
+  }
+  for (const int reaches :
+       {1, 2, 3, 16, 17, 255, 256, 257, 258, 259, 263, 264, 265, 272, 273, 274, 511, 512, 513, 514, 761}) {
+    for (const SteadyFrictionKind steady :
+         {SteadyFrictionKind::quasi, SteadyFrictionKind::frozen, SteadyFrictionKind::none}) {
       for (const Unsteady unsteady : {Unsteady::convolution, Unsteady::instantaneous, Unsteady::none}) {
         for (const bool envelope : {false, true}) {
-          SCOPED_TRACE(caseName(reaches, steady, unsteady, envelope));
-          MocSegmentParameters parameters;
-          parameters.reaches = reaches;
-          parameters.impedance = impedance;
-          parameters.steadyFriction.kind = steady;
-          parameters.steadyFriction.frozen = {1.2e9, 3e3};
-          parameters.steadyFriction.quasi = {2.0e3, 6.4e7, table};
-          const int points = reaches + 1;
-          auto friction = [&]() -> std::unique_ptr<UnsteadyFriction> {
-            switch (unsteady) {
-              case Unsteady::convolution:
-                return std::make_unique<ConvolutionFriction>(weighting, ConvolutionUpdate::exact_linear,
-                                                             dimensionlessStep, points, 0.37);
-              case Unsteady::instantaneous:
-                return std::make_unique<InstantaneousAccelerationFriction>(0.03, waveSpeed, dx, dx / waveSpeed, area,
-                                                                           9.81, points);
-              case Unsteady::none: break;
-            }
-            return nullptr;
-          };
-          MocSegment stretched(parameters, friction(), 46.14, 46.0, flow);
-          parameters.stretches = false;
-          MocSegment whole(parameters, friction(), 46.14, 46.0, flow);
-          std::vector<double> extremes[4];
-          for (auto& values : extremes) values.assign(points, 46.0);
-          if (envelope) {
-            stretched.trackEnvelope(extremes[0].data(), extremes[1].data());
-            whole.trackEnvelope(extremes[2].data(), extremes[3].data());
+          // Every version of the convolution's update; the other models have one.
+          for (const InstructionSet version : versions) {
+            if (unsteady != Unsteady::convolution && version != versions.front()) continue;
+            compareStretchedWithWhole(reaches, steady, unsteady, envelope, version);
+            if (::testing::Test::HasFatalFailure()) return;
           }
-          std::mt19937_64 random(reaches);
-          std::uniform_real_distribution<double> unit(-1.0, 1.0);
-          for (int step = 0; step < 200; ++step) {
-            const EndState start{46.14 + unit(random), -flow * (1.0 + unit(random))};
-            const EndState end{46.0 + 10.0 * unit(random), flow * unit(random)};
-            stretched.advance(start, end);
-            whole.advance(start, end);
-            ASSERT_TRUE(sameBits(stretched.heads(), whole.heads())) << "heads, step " << step;
-            ASSERT_TRUE(sameBits(stretched.flows(), whole.flows())) << "flows, step " << step;
-            if (unsteady != Unsteady::none) {
-              const double* a = stretched.unsteadyFriction()->headLoss();
-              const double* b = whole.unsteadyFriction()->headLoss();
-              ASSERT_TRUE(sameBits({a, a + points}, {b, b + points})) << "unsteady loss, step " << step;
-            }
-          }
-          stretched.settleEnvelope();
-          whole.settleEnvelope();
-          EXPECT_TRUE(sameBits(extremes[0], extremes[2]) && sameBits(extremes[1], extremes[3])) << "envelope";
-          // The run did something: the flow mid-pipe left its initial value.
-          EXPECT_NE(stretched.flows()[points / 2], flow);
         }
       }
     }
