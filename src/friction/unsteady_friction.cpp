@@ -138,9 +138,9 @@ void convolutionUpdateBaseline(int terms, int points, std::size_t stride, const 
 // 0.84 ns per point with the history in L1; four, 2026-12-17: 0.94 → 0.88 ns there and 2.42–2.48 →
 // 2.33–2.38 ns a node-step on the rig's pipe for AVX-512, 1.34–1.37 → 1.14–1.18 ns and 2.49–2.52 →
 // 2.28–2.29 ns at 200 reaches for AVX2, unchanged at 761; docs/performance.md §Kernels). Every
-// point still adds its terms in order k = 0, 1, …, so the blocking changes no bit. Written with intrinsics, once per instruction set: one generic body over
-// eight-lane arrays with std::fma per lane, tried for all versions, kept the lanes in memory (5.5
-// against 3.0 ns per node-step).
+// point still adds its terms in order k = 0, 1, …, so the blocking changes no bit. Written with
+// intrinsics, once per instruction set: one generic body over eight-lane arrays with std::fma per
+// lane, tried for all versions, kept the lanes in memory (5.5 against 3.0 ns per node-step).
 template <int kVectors>
 [[gnu::always_inline]] __attribute__((target("avx2,fma"))) inline void convolutionBlockAvx2Fma(
     int j, int terms, std::size_t stride, const double* __restrict decay, const double* __restrict gain,

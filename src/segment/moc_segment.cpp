@@ -85,8 +85,8 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
     interior(n, parameters_.impedance, quadratic, linear, head_.data(), flow_.data(),
              unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, nextHead_.data(), nextFlow_.data(),
              highest_, lowest_);
+    if (unsteadyFriction_) unsteadyFriction_->update(nextFlow_.data(), flow_.data());
   }
-  if (unsteadyFriction_ && !(inStretches_ && convolution_)) unsteadyFriction_->update(nextFlow_.data(), flow_.data());
   if (highest_) {
     for (const int i : {0, n}) {
       highest_[i] = nextHead_[i] > highest_[i] ? nextHead_[i] : highest_[i];
@@ -98,7 +98,7 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
 }
 
 void MocSegment::frictionImpedanceOf(int begin, int end) {
-  if (parameters_.steadyFriction.kind != SteadyFrictionKind::quasi || end <= begin) return;
+  if (parameters_.steadyFriction.kind != SteadyFrictionKind::quasi) return;
   // Quasi-steady λ costs a table lookup: once per point, not once per characteristic foot.
   const QuasiSteadyFriction& steady = parameters_.steadyFriction.quasi;
   quasiSteadyImpedance(end - begin, steady.scale, steady.reynoldsPerFlow, steady.table->values(), steady.table->slopes(),
@@ -154,6 +154,9 @@ void MocSegment::advanceInStretches(MocInteriorKernel interior, double quadratic
       updated = from;
     }
   }
+  // Unsteady friction of another kind (instantaneous acceleration reads its neighbours' new flows):
+  // over the whole pipe, once every stretch has read the old level's.
+  if (unsteadyFriction_ && !convolution_) unsteadyFriction_->update(Qn, Q);
   backward_ = !backward_;
 }
 

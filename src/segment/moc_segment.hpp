@@ -90,8 +90,8 @@ class MocSegment final : public PipeSegment {
   // 256 points: a stretch's history (10 terms: 20 KB) and the six arrays of its interior (12 KB)
   // fit in a 48 KB L1 together; 128 and 512 were no faster on the rig's pipe. (Vardy–Brown's 20
   // terms make 40 KB of history a stretch, which does not fit beside the rest; it still gained 13 %
-  // at 761 reaches, against 8 % for 10 terms.) A multiple of 16, so
-  // that the kernel pairs the points as it does on the whole pipe.
+  // at 761 reaches, against 8 % for 10 terms.) A multiple of 16, so that the kernel pairs the
+  // points as it does on the whole pipe.
   static constexpr int kStretchPoints = 256;
 };
 
