@@ -55,17 +55,16 @@ BENCHMARK(BM_SphForwardEulerFrictionless)->Arg(761)->Arg(10000);
 
 // Every friction model on an SPH pipe of the seed's rig (symplectic Euler, Δx = 0.02 m), built as the
 // simulation builds it, with ends alternating between two states so that the flow keeps changing.
-void sphFriction(benchmark::State& state) {
+void runSphFriction(benchmark::State& state, int modelIndex, int reaches, bool stretches) {
   const FrictionModel models[] = {FrictionModel::none,        FrictionModel::steady,     FrictionModel::quasi_steady,
                                   FrictionModel::zielke,      FrictionModel::vardy_brown, FrictionModel::vardy_seed,
                                   FrictionModel::iab};
-  const FrictionModel model = models[state.range(0)];
-  const int reaches = 761;
+  const FrictionModel model = models[modelIndex];
   PipeDefinition pipe;
   pipe.diameter = 0.020;
   pipe.roughness = 1e-3;
   pipe.waveSpeed = 1250.0;
-  pipe.length = 15.22;
+  pipe.length = 0.02 * reaches;
   FrictionDefinition friction;
   friction.model = model;
   const FluidDefinition fluid;
@@ -82,6 +81,7 @@ void sphFriction(benchmark::State& state) {
   parameters.gravity = fluid.gravity;
   parameters.impedance = pipe.waveSpeed / (fluid.gravity * area);
   parameters.steadyFriction = built.steady;
+  parameters.stretches = stretches;
   SphSegment segment(parameters, std::move(built.unsteady), 46.14, 46.0, flow);
   const EndState start{46.14, -flow}, ends[2] = {{46.0, flow}, {60.0, 0.5 * flow}};
   long step = 0;
@@ -93,7 +93,15 @@ void sphFriction(benchmark::State& state) {
                                                                 benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(std::string(frictionName(model)) + ", " + std::to_string(built.info.weightingTerms) + " terms");
 }
+void sphFriction(benchmark::State& state) { runSphFriction(state, static_cast<int>(state.range(0)), 761, true); }
 BENCHMARK(sphFriction)->Name("BM_SphFriction")->DenseRange(0, 6)->ArgName("model");
+
+// The same step in stretches (SphSegment::symplecticEulerInStretches) and as one pass of each stage
+// over the whole pipe, in one binary: quasi-steady λ alone, Zielke, Vardy–Brown.
+void sphStretches(benchmark::State& state) {
+  runSphFriction(state, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), state.range(2) != 0);
+}
+BENCHMARK(sphStretches)->Name("BM_SphStretches")->ArgsProduct({{2, 3, 4}, {761, 10000}, {0, 1}})->ArgNames({"model", "reaches", "stretches"});
 
 }  // namespace
 }  // namespace surge

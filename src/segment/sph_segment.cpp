@@ -68,6 +68,9 @@ SphSegment::SphSegment(const SphSegmentParameters& parameters, std::unique_ptr<U
     stageFlow_ = stage2Flow_ = flow_;
   }
   if (p.steadyFriction.kind == SteadyFrictionKind::quasi) stageImpedance_.assign(n + 1, 0.0);
+  convolution_ = dynamic_cast<ConvolutionFriction*>(unsteadyFriction_.get());
+  inStretches_ = p.stretches && p.settings.integrator == SphIntegrator::symplectic_euler && K == kDefaultHalfWidth &&
+                 n - 1 > kStretchPoints && convolution_ != nullptr;
   // The interior momentum loop of each kind of stage, chosen once, and its constants
   // (segment/sph_momentum_interior.hpp; the stage sets a and b).
   if (K == kDefaultHalfWidth) {
@@ -280,6 +283,10 @@ void SphSegment::step(const Steady& steady, const EndState& start, const EndStat
       continuityStage(H, Q, H, 0.0, 1.0, nextHead_.data());
       break;
     case SphIntegrator::symplectic_euler:
+      if (inStretches_) {
+        symplecticEulerInStretches<Steady, kUnsteady>(steady, startFlow, endFlow);
+        break;
+      }
       // Q from the old level first, then H from the new Q (its end values are the node's).
       momentumStage<Steady, kUnsteady>(steady, H, Q, Q, 0.0, 1.0, nextFlow_.data());
       nextFlow_[0] = startFlow;
@@ -306,6 +313,109 @@ void SphSegment::step(const Steady& steady, const EndState& start, const EndStat
   setEnds(nextHead_, nextFlow_, start.head, end.head, startFlow, endFlow);
 }
 
+template <class Steady, bool kUnsteady>
+void SphSegment::momentumParticles(const Steady& steady, int first, int last, const double* H, const double* Q,
+                                   double* out) const {
+  const int n = parameters_.reaches, K = kDefaultHalfWidth;
+  const double* J = kUnsteady ? unsteadyFriction_->headLoss() : nullptr;
+  const double* vl = viscosityLinear_.data();
+  const double* vq = viscosityQuadratic_.data();
+  // The particles next to the ends (1 and n − 1) on their one-sided rows, as in momentumStage.
+  for (const int i : {1, n - 1}) {
+    if (i < first || i > last) continue;
+    momentumKernel<Steady, kUnsteady, 0, true>(steady, i, i, K, stencils_.gradientRow(i), vl, vq, n, momentumRate_,
+                                               unsteadyRate_, frictionFactor_, J, H, Q, Q, 0.0, 1.0, out);
+  }
+  const int from = std::max(first, K), to = std::min(last, n - K);
+  if (from > to) return;
+  const double* F = nullptr;
+  if constexpr (std::is_same_v<Steady, PointImpedance>) F = steady.values;
+  plainInterior_(interiorCoefficients_, from, to, J, F, H, Q, Q, out);
+}
+
+void SphSegment::continuityParticles(int first, int last, const double* Hs, const double* Q, double* out) const {
+  const int n = parameters_.reaches, K = kDefaultHalfWidth;
+  for (const int i : {1, n - 1}) {
+    if (i < first || i > last) continue;
+    continuityKernel<0, true>(i, i, K, stencils_.gradientRow(i), n, headRate_, Hs, Q, Hs, 0.0, 1.0, out);
+  }
+  const int from = std::max(first, K), to = std::min(last, n - K);
+  if (from > to) return;
+  const double* w = stencils_.gradientRow(K);
+  continuityInterior<true>(from, to, w[K + 1], w[K + 2], headRate_, Hs, Q, Hs, 0.0, 1.0, out);
+}
+
+// Stretch by stretch (particles first..last): the quasi-steady impedances of its particles from the
+// old flows (the end points' F, which no momentum reads, is left alone), its momentum (each particle reads its own F and J_u and old heads and flows two either
+// side), the continuity of the particles whose new flows two either side are now all known, then
+// the convolution's update of its points, whose Δx·J_u only their own momentum read. Each particle's
+// arithmetic is its own (the momentum's explicit AVX-512 loop rounds like its scalar remainder, the
+// lookup's and the update's vector blocks like their single points), so the values are the same
+// bits as each stage over the whole pipe (tests/unit/sph_stretches_test.cpp).
+template <class Steady, bool kUnsteady>
+void SphSegment::symplecticEulerInStretches(const Steady& steady, double startFlow, double endFlow) {
+  constexpr bool kQuasi = std::is_same_v<Steady, QuasiSteadyFriction>;
+  using StageFriction = std::conditional_t<kQuasi, PointImpedance, Steady>;
+  const StageFriction stageFriction = [&] {
+    if constexpr (kQuasi) {
+      return PointImpedance{stageImpedance_.data()};
+    } else {
+      return steady;
+    }
+  }();
+  const int n = parameters_.reaches;
+  const double* H = head_.data();
+  const double* Q = flow_.data();
+  double* Hn = nextHead_.data();
+  double* Qn = nextFlow_.data();
+  Qn[0] = startFlow;  // the continuity of particles 1 and 2 reads them
+  Qn[n] = endFlow;
+  auto lookUp = [&](int begin, int end) {
+    if constexpr (kQuasi) {
+      quasiSteadyImpedance(end - begin, steady.scale, steady.reynoldsPerFlow, steady.table->values(),
+                           steady.table->slopes(), Q + begin, stageImpedance_.data() + begin);
+    }
+  };
+  auto updateHistory = [&](int begin, int end) { convolution_->updatePoints(begin, end, Qn, Q, backward_); };
+  // inStretches_: n − 1 > kStretchPoints, so there are at least two stretches.
+  if (!backward_) {
+    int updated = 0, continued = 1;  // the history is updated below `updated`, the heads below `continued`
+    for (int first = 1; first < n; first += kStretchPoints) {
+      const int last = std::min(first + kStretchPoints, n) - 1;
+      const bool top = last == n - 1;
+      lookUp(first, last + 1);
+      momentumParticles<StageFriction, kUnsteady>(stageFriction, first, last, H, Q, Qn);
+      const int continueTo = top ? n - 1 : last - 2;
+      continuityParticles(continued, continueTo, H, Qn, Hn);
+      continued = continueTo + 1;
+      // The update up to `last` exclusive, a multiple of kStretchPoints: its vector blocks then start
+      // on cache lines of the history (one point on, every load and store straddled two, and the
+      // whole step was 3–15 % slower than the passes over the whole pipe).
+      const int updateTo = top ? n + 1 : last;
+      updateHistory(updated, updateTo);
+      updated = updateTo;
+    }
+  } else {
+    int updated = n + 1, continued = n - 1;  // the history is updated from `updated` on, the heads to `continued`
+    for (int first = (n - 2) / kStretchPoints * kStretchPoints + 1; first >= 1; first -= kStretchPoints) {
+      const int last = std::min(first + kStretchPoints, n) - 1;
+      lookUp(first, last + 1);
+      momentumParticles<StageFriction, kUnsteady>(stageFriction, first, last, H, Q, Qn);
+      const int continueFrom = first == 1 ? 1 : first + 2;
+      if (continueFrom <= continued) {
+        continuityParticles(continueFrom, continued, H, Qn, Hn);
+        continued = continueFrom - 1;
+      }
+      // From first + 7 on, on a cache line of the history (above); a top stretch of fewer than 7
+      // particles leaves its history to the stretch below.
+      const int updateFrom = first == 1 ? 0 : std::min(first + 7, updated);
+      updateHistory(updateFrom, updated);
+      updated = updateFrom;
+    }
+  }
+  backward_ = !backward_;
+}
+
 void SphSegment::advance(const EndState& start, const EndState& end) {
   parameters_.steadyFriction.visit([&](const auto& steady) {
     if (unsteadyFriction_) {
@@ -314,7 +424,8 @@ void SphSegment::advance(const EndState& start, const EndState& end) {
       step<std::decay_t<decltype(steady)>, false>(steady, start, end);
     }
   });
-  if (unsteadyFriction_) unsteadyFriction_->update(nextFlow_.data(), flow_.data());
+  // In stretches the convolution has been updated stretch by stretch.
+  if (unsteadyFriction_ && !inStretches_) unsteadyFriction_->update(nextFlow_.data(), flow_.data());
   head_.swap(nextHead_);
   flow_.swap(nextFlow_);
 }

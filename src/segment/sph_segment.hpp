@@ -34,6 +34,10 @@ struct SphSegmentParameters {
   double impedance = 0.0;  // B = c/(gA), s/m² (checked against the three above)
   SteadyFriction steadyFriction;  // F per reach of length Δx, as for MOC
   SphSettings settings;
+  // Whether a symplectic-Euler step may go in stretches (SphSegment::inStretches_). Off, every step
+  // is one pass of each stage over the whole pipe: the same bits, for the tests and benchmarks that
+  // compare the two.
+  bool stretches = true;
 };
 
 class SphSegment final : public PipeSegment {
@@ -56,6 +60,8 @@ class SphSegment final : public PipeSegment {
   const std::vector<double>& flows() const override { return flow_; }
   const UnsteadyFriction* unsteadyFriction() const override { return unsteadyFriction_.get(); }
   double courant() const { return courant_; }
+  // Whether the steps go in stretches (inStretches_ below), for the test that compares the two.
+  bool stepsInStretches() const { return inStretches_; }
   const CorrectedSphStencils& stencils() const { return stencils_; }
 
  private:
@@ -68,6 +74,15 @@ class SphSegment final : public PipeSegment {
                        double* out) const;
   template <class Steady, bool kUnsteady>
   void step(const Steady& steady, const EndState& start, const EndState& end);
+  // A symplectic-Euler step a stretch of particles at a time (below); the end flows are the node's.
+  template <class Steady, bool kUnsteady>
+  void symplecticEulerInStretches(const Steady& steady, double startFlow, double endFlow);
+  // A whole-step (plain) stage on particles first..last only, K = 2: the momentum with `steady` as
+  // the stage's friction (PointImpedance for quasi-steady λ), and the continuity.
+  template <class Steady, bool kUnsteady>
+  void momentumParticles(const Steady& steady, int first, int last, const double* H, const double* Q,
+                         double* out) const;
+  void continuityParticles(int first, int last, const double* Hs, const double* Q, double* out) const;
   double unsteadyLossAt(int point) const {
     return unsteadyFriction_ ? unsteadyFriction_->headLoss()[point] : 0.0;
   }
@@ -88,6 +103,18 @@ class SphSegment final : public PipeSegment {
   // The interior momentum loop (K = 2) of a whole-step stage and of a blended one.
   SphMomentumInterior plainInterior_ = nullptr, blendedInterior_ = nullptr;
   SphMomentumCoefficients interiorCoefficients_;  // K = 2 only
+  // A symplectic-Euler step in stretches of kStretchPoints particles: each stretch's quasi-steady
+  // lookup, its momentum, the continuity of the particles whose new neighbour flows are all known
+  // (two behind, K = 2), and the convolution's update of its points, while their flows are still
+  // in L1; every other step from the last stretch to the first, so that it starts on what the step
+  // before ended on (docs/performance.md §Kernels). For a pipe longer than one stretch at the
+  // default stencil with convolution friction, whose history keeps the pipe from fitting in L1.
+  // (Unlike MocSegment, not for quasi-steady λ alone: on the rig's 761 reaches its 30 KB fit in L1
+  // anyway and the stretches were 5–8 % slower; at 10 000 reaches 5–9 % faster.)
+  bool inStretches_ = false;
+  bool backward_ = false;
+  ConvolutionFriction* convolution_ = nullptr;  // the unsteady friction when it is a convolution
+  static constexpr int kStretchPoints = 256;
 };
 
 }  // namespace surge

@@ -7,15 +7,12 @@
 #include <cstring>
 #include <memory>
 #include <numbers>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "friction/friction_factor_table.hpp"
-#include "friction/unsteady_friction.hpp"
 #include "segment/moc_segment.hpp"
-#include "surge/weighting.hpp"
-#include "util/instruction_set.hpp"
+#include "stretch_comparison.hpp"
 
 namespace surge {
 namespace {
@@ -24,13 +21,11 @@ bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-enum class Unsteady { none, convolution, instantaneous };
+using Unsteady = testing::StretchedUnsteady;
 
 std::string caseName(int reaches, SteadyFrictionKind steady, Unsteady unsteady, bool envelope) {
-  const char* steadyNames[] = {"none", "frozen", "quasi"};
-  const char* unsteadyNames[] = {"no unsteady", "convolution", "instantaneous acceleration"};
-  return std::to_string(reaches) + " reaches, " + steadyNames[static_cast<int>(steady)] + ", " +
-         unsteadyNames[static_cast<int>(unsteady)] + (envelope ? ", envelope" : "");
+  return std::to_string(reaches) + " reaches, " + testing::steadyFrictionName(steady) + ", " +
+         testing::stretchedUnsteadyName(unsteady) + (envelope ? ", envelope" : "");
 }
 
 // The rig's pipe (d = 20 mm, c = 1250 m/s, Δx = 2 cm, B = 3.25e6 s/m²) with Kagawa's 10 terms or the
@@ -44,7 +39,7 @@ std::string caseName(int reaches, SteadyFrictionKind steady, Unsteady unsteady, 
 void compareStretchedWithWhole(int reaches, SteadyFrictionKind steady, Unsteady unsteady, bool envelope,
                                InstructionSet version) {
   SCOPED_TRACE(caseName(reaches, steady, unsteady, envelope) + ", update " + instructionSetName(version));
-  const double dimensionlessStep = 1.6e-7, impedance = 3.25e6, flow = 7.17e-5;
+  const double impedance = 3.25e6, flow = 7.17e-5;
   const double dx = 0.02, waveSpeed = 1250.0, area = std::numbers::pi * 0.01 * 0.01;
   static const auto table = std::make_shared<const FrictionFactorTable>(0.05);
   MocSegmentParameters parameters;
@@ -54,17 +49,8 @@ void compareStretchedWithWhole(int reaches, SteadyFrictionKind steady, Unsteady 
   parameters.steadyFriction.frozen = {1.2e9, 3e3};
   parameters.steadyFriction.quasi = {2.0e3, 6.4e7, table};
   const int points = reaches + 1;
-  auto friction = [&]() -> std::unique_ptr<UnsteadyFriction> {
-    switch (unsteady) {
-      case Unsteady::convolution:
-        return std::make_unique<ConvolutionFriction>(*zielkeWeightingSet("kagawa"), ConvolutionUpdate::exact_linear,
-                                                     dimensionlessStep, points, 0.37, version);
-      case Unsteady::instantaneous:
-        return std::make_unique<InstantaneousAccelerationFriction>(0.03, waveSpeed, dx, dx / waveSpeed, area, 9.81,
-                                                                   points);
-      case Unsteady::none: break;
-    }
-    return nullptr;
+  auto friction = [&] {
+    return testing::stretchedUnsteadyFriction(unsteady, version, points, waveSpeed, dx, dx / waveSpeed, area);
   };
   MocSegment stretched(parameters, friction(), 46.14, 46.0, flow);
   parameters.stretches = false;
@@ -80,11 +66,9 @@ void compareStretchedWithWhole(int reaches, SteadyFrictionKind steady, Unsteady 
     stretched.trackEnvelope(extremes[0].data(), extremes[1].data());
     whole.trackEnvelope(extremes[2].data(), extremes[3].data());
   }
-  std::mt19937_64 random(reaches);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  testing::RandomEndStates ends(reaches, flow);
   for (int step = 0; step < 200; ++step) {
-    const EndState start{46.14 + unit(random), -flow * (1.0 + unit(random))};
-    const EndState end{46.0 + 10.0 * unit(random), flow * unit(random)};
+    const auto [start, end] = ends.next();
     stretched.advance(start, end);
     whole.advance(start, end);
     ASSERT_TRUE(sameBits(stretched.heads(), whole.heads())) << "heads, step " << step;
@@ -104,10 +88,7 @@ void compareStretchedWithWhole(int reaches, SteadyFrictionKind steady, Unsteady 
 }
 
 TEST(MocStretches, GiveTheBitsOfOnePassOfEachStageOverTheWholePipe) {
-  std::vector<InstructionSet> versions;
-  for (const InstructionSet set : {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512}) {
-    if (instructionSetAvailable(set)) versions.push_back(set);
-  }
+  const std::vector<InstructionSet> versions = testing::availableInstructionSets();
   for (const int reaches :
        {1, 2, 3, 16, 17, 255, 256, 257, 258, 259, 263, 264, 265, 272, 273, 274, 511, 512, 513, 514, 761}) {
     for (const SteadyFrictionKind steady :
