@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
-#include <utility>
-#include <vector>
 
 #include "segment/envelope.hpp"
 
@@ -13,24 +11,16 @@ namespace surge {
 
 MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<UnsteadyFriction> unsteadyFriction,
                        double startHead, double endHead, double flow)
-    : parameters_(parameters),
-      unsteadyFriction_(std::move(unsteadyFriction)),
-      arrays_(parameters.steadyFriction.kind == SteadyFrictionKind::quasi ? 5 : 4,
-              static_cast<std::size_t>(parameters.reaches) + 1) {
+    : parameters_(parameters), unsteadyFriction_(std::move(unsteadyFriction)) {
   const int n = parameters.reaches;
-  // Point 1 of the heads and flows on a cache line: the interior kernel's vector stores start there.
-  head_ = arrays_.array(0, 1), flow_ = arrays_.array(1, 1);
-  nextHead_ = arrays_.array(2, 1), nextFlow_ = arrays_.array(3, 1);
-  const std::vector<double> heads = linearHeadProfile(startHead, endHead, n);
-  std::copy(heads.begin(), heads.end(), head_.begin());
-  std::copy(heads.begin(), heads.end(), nextHead_.begin());
-  std::fill(flow_.begin(), flow_.end(), flow);
-  std::fill(nextFlow_.begin(), nextFlow_.end(), flow);
+  head_ = linearHeadProfile(startHead, endHead, n);
+  flow_.assign(n + 1, flow);
+  nextHead_ = head_;
+  nextFlow_ = flow_;
   convolution_ = dynamic_cast<ConvolutionFriction*>(unsteadyFriction_.get());
   inStretches_ = parameters.stretches && n - 1 > kStretchPoints &&
                  (convolution_ != nullptr || parameters.steadyFriction.kind == SteadyFrictionKind::quasi);
-  // Zeros; point 0 on a line, where the lookup's stores start.
-  if (parameters.steadyFriction.kind == SteadyFrictionKind::quasi) frictionImpedance_ = arrays_.array(4, 0);
+  if (parameters.steadyFriction.kind == SteadyFrictionKind::quasi) frictionImpedance_.assign(n + 1, 0.0);
   chooseInteriorKernel();
 }
 
@@ -103,8 +93,8 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
       lowest_[i] = nextHead_[i] < lowest_[i] ? nextHead_[i] : lowest_[i];
     }
   }
-  std::swap(head_, nextHead_);
-  std::swap(flow_, nextFlow_);
+  head_.swap(nextHead_);
+  flow_.swap(nextFlow_);
 }
 
 void MocSegment::frictionImpedanceOf(int begin, int end) {

@@ -7,14 +7,13 @@
 #pragma once
 
 #include <memory>
-#include <span>
+#include <vector>
 
 #include "friction/steady_friction.hpp"
 #include "friction/unsteady_friction.hpp"
 #include "segment/moc_interior_kernel.hpp"
 #include "segment/pipe_segment.hpp"
 #include "surge/end_relation.hpp"
-#include "util/staggered_arrays.hpp"
 
 namespace surge {
 
@@ -55,8 +54,8 @@ class MocSegment final : public PipeSegment {
   // Whether the steps go in stretches (inStretches_ below), for the test that compares the two.
   bool stepsInStretches() const { return inStretches_; }
 
-  std::span<const double> heads() const override { return head_; }
-  std::span<const double> flows() const override { return flow_; }
+  const std::vector<double>& heads() const override { return head_; }
+  const std::vector<double>& flows() const override { return flow_; }
   const UnsteadyFriction* unsteadyFriction() const override { return unsteadyFriction_.get(); }
 
  private:
@@ -72,11 +71,8 @@ class MocSegment final : public PipeSegment {
 
   MocSegmentParameters parameters_;
   std::unique_ptr<UnsteadyFriction> unsteadyFriction_;
-  // The heads and flows of the current and the new level, and the quasi-steady F at each point of
-  // the old level (quasi-steady only), in arrays laid out for the kernels (util/staggered_arrays.hpp);
-  // a step swaps the levels' views.
-  StaggeredArrays arrays_;
-  std::span<double> head_, flow_, nextHead_, nextFlow_, frictionImpedance_;
+  std::vector<double> head_, flow_, nextHead_, nextFlow_;
+  std::vector<double> frictionImpedance_;  // quasi-steady only: F at each point of the old level
   double* highest_ = nullptr;  // trackEnvelope: the running extremes of the heads, or null
   double* lowest_ = nullptr;
   MocInteriorKernel interior_ = nullptr;               // without the envelope

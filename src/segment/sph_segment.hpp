@@ -56,8 +56,8 @@ class SphSegment final : public PipeSegment {
   // Pre-smoothing (seed §6): replace the interior flows by their CSPM function estimate (eq. 13).
   void smoothFlow() override;
 
-  std::span<const double> heads() const override { return head_; }
-  std::span<const double> flows() const override { return flow_; }
+  const std::vector<double>& heads() const override { return head_; }
+  const std::vector<double>& flows() const override { return flow_; }
   const UnsteadyFriction* unsteadyFriction() const override { return unsteadyFriction_.get(); }
   double courant() const { return courant_; }
   // Whether the steps go in stretches (inStretches_ below), for the test that compares the two.

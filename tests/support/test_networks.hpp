@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <numbers>
 #include <stdexcept>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -16,9 +15,6 @@
 #include "surge/simulation.hpp"
 
 namespace surge::testing {
-
-// A copy of a pipe's current heads or flows (Simulation::pipeHeads is a view into the running state).
-inline std::vector<double> copyOfPoints(std::span<const double> values) { return {values.begin(), values.end()}; }
 
 inline std::string sourcePath(const std::string& relative) { return std::string(SURGE_SOURCE_DIR) + "/" + relative; }
 
@@ -64,8 +60,8 @@ inline double waveEnergy(const Simulation& simulation, int pipe, double referenc
   const PipeDefinition& definition = simulation.network().pipes[pipe];
   const PipeGrid& grid = simulation.plan().pipes[pipe];
   const double g = simulation.network().fluid.gravity, area = pipeArea(definition);
-  const std::span<const double> H = simulation.pipeHeads(pipe);
-  const std::span<const double> Q = simulation.pipeFlows(pipe);
+  const std::vector<double>& H = simulation.pipeHeads(pipe);
+  const std::vector<double>& Q = simulation.pipeFlows(pipe);
   double energy = 0.0;
   for (std::size_t i = 0; i < H.size(); ++i) {
     const double weight = (i == 0 || i + 1 == H.size()) ? 0.5 : 1.0;

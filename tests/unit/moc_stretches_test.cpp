@@ -7,7 +7,6 @@
 #include <cstring>
 #include <memory>
 #include <numbers>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -18,7 +17,7 @@
 namespace surge {
 namespace {
 
-bool sameBits(std::span<const double> a, std::span<const double> b) {
+bool sameBits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 

@@ -48,8 +48,8 @@ RunResult runOn(NetworkDefinition network, int threads) {
   simulation.run();
   RunResult run{simulation.recording(), {}, {}, simulation.massBalance()};
   for (std::size_t p = 0; p < simulation.network().pipes.size(); ++p) {
-    run.finalHeads.push_back(testing::copyOfPoints(simulation.pipeHeads(static_cast<int>(p))));
-    run.finalFlows.push_back(testing::copyOfPoints(simulation.pipeFlows(static_cast<int>(p))));
+    run.finalHeads.push_back(simulation.pipeHeads(static_cast<int>(p)));
+    run.finalFlows.push_back(simulation.pipeFlows(static_cast<int>(p)));
   }
   return run;
 }

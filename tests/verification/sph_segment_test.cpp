@@ -240,7 +240,7 @@ TEST(SphSegment, SmoothingKeepsConstantsAndEnds) {
   SphSegment segment = closedPipe(rig, 50, kSeedCourant, SphSettings{});
   stepClosed(segment, rig.reservoirHead);
   const double endFlow = segment.endFlow();
-  const std::vector<double> before(segment.flows().begin(), segment.flows().end());
+  const std::vector<double> before = segment.flows();
   segment.smoothFlow();
   EXPECT_EQ(segment.endFlow(), endFlow);
   EXPECT_EQ(segment.startFlow(), before.front());
