@@ -186,12 +186,16 @@ SURGE_HOT_LOOP static void continuityInterior(int first, int last, double w1, do
   }
 }
 
+void SphSegment::stageImpedancesOf(const QuasiSteadyFriction& steady, const double* Q, int begin, int end) const {
+  quasiSteadyImpedance(end - begin, steady.scale, steady.reynoldsPerFlow, steady.table->values(), steady.table->slopes(),
+                       Q + begin, stageImpedance_.data() + begin);
+}
+
 template <class Steady, bool kUnsteady>
 void SphSegment::momentumStage(const Steady& steady, const double* H, const double* Q, const double* base, double a,
                                double b, double* out) const {
   if constexpr (std::is_same_v<Steady, QuasiSteadyFriction>) {
-    quasiSteadyImpedance(parameters_.reaches + 1, steady.scale, steady.reynoldsPerFlow, steady.table->values(),
-                         steady.table->slopes(), Q, stageImpedance_.data());
+    stageImpedancesOf(steady, Q, 0, parameters_.reaches + 1);
     return momentumStage<PointImpedance, kUnsteady>(PointImpedance{stageImpedance_.data()}, H, Q, base, a, b, out);
   }
   const int n = parameters_.reaches, K = stencils_.halfWidth();
@@ -346,8 +350,8 @@ void SphSegment::continuityParticles(int first, int last, const double* Hs, cons
 }
 
 // Stretch by stretch (particles first..last): the quasi-steady impedances of its particles from the
-// old flows (the end points' F, which no momentum reads, is left alone), its momentum (each particle reads its own F and J_u and old heads and flows two either
-// side), the continuity of the particles whose new flows two either side are now all known, then
+// old flows (the end points' F, which no momentum reads, is left alone), its momentum (each particle
+// reads its own F and J_u, and old heads and flows two either side), the continuity of the particles whose new flows two either side are now all known, then
 // the convolution's update of its points, whose Δx·J_u only their own momentum read. Each particle's
 // arithmetic is its own (the momentum's explicit AVX-512 loop rounds like its scalar remainder, the
 // lookup's and the update's vector blocks like their single points), so the values are the same
@@ -371,10 +375,7 @@ void SphSegment::symplecticEulerInStretches(const Steady& steady, double startFl
   Qn[0] = startFlow;  // the continuity of particles 1 and 2 reads them
   Qn[n] = endFlow;
   auto lookUp = [&](int begin, int end) {
-    if constexpr (kQuasi) {
-      quasiSteadyImpedance(end - begin, steady.scale, steady.reynoldsPerFlow, steady.table->values(),
-                           steady.table->slopes(), Q + begin, stageImpedance_.data() + begin);
-    }
+    if constexpr (kQuasi) stageImpedancesOf(steady, Q, begin, end);
   };
   auto updateHistory = [&](int begin, int end) { convolution_->updatePoints(begin, end, Qn, Q, backward_); };
   // inStretches_: n − 1 > kStretchPoints, so there are at least two stretches.

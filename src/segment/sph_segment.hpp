@@ -83,6 +83,8 @@ class SphSegment final : public PipeSegment {
   void momentumParticles(const Steady& steady, int first, int last, const double* H, const double* Q,
                          double* out) const;
   void continuityParticles(int first, int last, const double* Hs, const double* Q, double* out) const;
+  // Quasi-steady friction: F at particles [begin, end) of the stage from its flows Q, into stageImpedance_.
+  void stageImpedancesOf(const QuasiSteadyFriction& steady, const double* Q, int begin, int end) const;
   double unsteadyLossAt(int point) const {
     return unsteadyFriction_ ? unsteadyFriction_->headLoss()[point] : 0.0;
   }

@@ -29,9 +29,9 @@ std::string caseName(int reaches, SteadyFrictionKind steady, Unsteady unsteady, 
 // instantaneous-acceleration model, on quasi-steady λ, a frozen law or none; 200 steps with end
 // states that change every step, so that the history, the viscosity (pairs approaching and not) and
 // both directions see real work. Reaches around the 256-particle stretches: a last stretch of 1, 2,
-// 3, 4, 8, 9 and 10 particles, where the momentum's boundary particle n − 1, the continuity's lag of
-// two and the update's start on a cache line fall on the stretch's first particles; and the rig's
-// 761. The convolution runs in every version this processor has. SSP-RK3 never goes in stretches;
+// 3, 4, 6, 7, 8 and 9 particles, where the momentum's boundary particle n − 1, the continuity's lag
+// of two and the backward update's start seven particles in (fewer than seven: left to the stretch
+// below) fall on the stretch's first particles; and the rig's 761. The convolution runs in every version this processor has. SSP-RK3 never goes in stretches;
 // it is here to check that the rule says so. One call, one case.
 void compareStretchedWithWhole(int reaches, SteadyFrictionKind steady, Unsteady unsteady, SphIntegrator integrator,
                                InstructionSet version) {
@@ -81,7 +81,7 @@ void compareStretchedWithWhole(int reaches, SteadyFrictionKind steady, Unsteady 
 
 TEST(SphStretches, GiveTheBitsOfOnePassOfEachStageOverTheWholePipe) {
   const std::vector<InstructionSet> versions = testing::availableInstructionSets();
-  for (const int reaches : {8, 255, 256, 257, 258, 259, 260, 261, 264, 265, 266, 511, 512, 513, 514, 761}) {
+  for (const int reaches : {8, 255, 256, 257, 258, 259, 260, 261, 263, 264, 265, 266, 511, 512, 513, 514, 761}) {
     for (const SteadyFrictionKind steady :
          {SteadyFrictionKind::quasi, SteadyFrictionKind::frozen, SteadyFrictionKind::none}) {
       for (const Unsteady unsteady : {Unsteady::convolution, Unsteady::instantaneous, Unsteady::none}) {
