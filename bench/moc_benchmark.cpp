@@ -30,7 +30,7 @@ PipeDefinition seedPipe(int reaches) {
 }
 
 void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const FrictionDefinition& friction,
-                    int reaches, bool stretches = true) {
+                    int reaches, bool stretches = true, bool envelope = false) {
   const FluidDefinition fluid;
   const double dx = 0.02, dt = dx / pipe.waveSpeed, flow = 7.17e-5;
   const double area = std::numbers::pi * pipe.diameter * pipe.diameter / 4.0;
@@ -42,6 +42,8 @@ void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const F
   parameters.steadyFriction = built.steady;
   parameters.stretches = stretches;
   MocSegment segment(parameters, std::move(built.unsteady), 46.14, 46.0, flow);
+  std::vector<double> highest(segment.heads()), lowest(segment.heads());
+  if (envelope) segment.trackEnvelope(highest.data(), lowest.data());
   // Ends alternate between two states so the flow keeps changing (the history terms see real work).
   const EndState start{46.14, -flow}, ends[2] = {{46.0, flow}, {60.0, 0.5 * flow}};
   long step = 0;
@@ -73,6 +75,16 @@ void mocConvolution10(benchmark::State& state) {
 }
 // 200 reaches: 16 KB of history, all in L1 with the pipe; 761 (61 KB) and 10 000 are not.
 BENCHMARK(mocConvolution10)->Name("BM_MocConvolution10Terms")->Arg(200)->Arg(761)->Arg(10000)->ArgName("reaches");
+
+// The same with the head envelope tracked, as in every run (folded into the kernel every other step):
+// steady friction, the reference run's kernel.
+void mocInteriorEnvelope(benchmark::State& state) {
+  const int reaches = static_cast<int>(state.range(1));
+  FrictionDefinition friction;
+  friction.model = kModels[state.range(0)];
+  runMocInterior(state, seedPipe(reaches), friction, reaches, true, true);
+}
+BENCHMARK(mocInteriorEnvelope)->Name("BM_MocInteriorEnvelope")->ArgsProduct({{1, 3}, {761}})->ArgNames({"model", "reaches"});
 
 BENCHMARK(mocInterior)->Name("BM_MocInterior")->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {761, 10000}})->ArgNames({"model", "reaches"});
 

@@ -151,6 +151,7 @@ template <int kVectors>
     change[v] = _mm256_sub_pd(_mm256_loadu_pd(flowNew + j + 4 * v), _mm256_loadu_pd(flowOld + j + 4 * v));
     sum[v] = _mm256_setzero_pd();
   }
+#pragma GCC unroll 16  // as in the AVX-512 version below
   for (int k = 0; k < terms; ++k) {
     double* z = state + k * stride + j;
     const __m256d a = _mm256_set1_pd(decay[k]), b = _mm256_set1_pd(gain[k]);
@@ -192,6 +193,10 @@ template <int kVectors>
     change[v] = _mm512_sub_pd(_mm512_loadu_pd(flowNew + j + 8 * v), _mm512_loadu_pd(flowOld + j + 8 * v));
     sum[v] = _mm512_setzero_pd();
   }
+  // Unrolled 16 times though the count is known only at run time: fewer counter, pointer and
+  // branch instructions a term. 2–6 % faster a node-step for 10, 14 and 20 terms on MOC and SPH
+  // pipes (docs/performance.md §Kernels); the terms go in the same order, so no bit changes.
+#pragma GCC unroll 16
   for (int k = 0; k < terms; ++k) {
     double* z = state + k * stride + j;
     const __m512d a = _mm512_set1_pd(decay[k]), b = _mm512_set1_pd(gain[k]);

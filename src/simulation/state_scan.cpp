@@ -12,20 +12,44 @@ namespace {
 // halves in the baseline one. The auto-vectoriser does not turn a max-reduction into vector code
 // without -ffinite-math-only, which this build does not use (a NaN must survive).
 typedef double Lanes __attribute__((vector_size(32)));
+typedef long long LaneBits __attribute__((vector_size(32)));
 
 }  // namespace
 
 // x·0 is 0 for every finite x and NaN for NaN and ±∞, so the lane sums of x·0 are 0 exactly when all
 // values are finite; |x| and the select-max are exact, so the result does not depend on the lane order.
+// Four running maxima and sums side by side: each is a chain of dependent operations (4 cycles a
+// link), and with one chain the scan of the rig's pipe (1 524 values every 32 steps) waited on it:
+// 2.9 % of the reference run's samples (perf record), the scan of 16 values a link of each chain
+// instead of 4 about a quarter of that.
 SURGE_HOT_LOOP ScanResult scanValues(const double* __restrict values, std::size_t count) {
-  Lanes largest = {0.0, 0.0, 0.0, 0.0}, poison = {0.0, 0.0, 0.0, 0.0};
+  constexpr int kChains = 4;
+  // |x| by clearing the sign bit: one operation where `x < 0 ? −x : x` took three (compare, negate,
+  // blend). It differs only for −0, whose magnitude becomes +0, which no maximum started at 0 tells
+  // apart. (Written out below: a helper returning Lanes would have the ABI of the default target.)
+  constexpr long long kAllButSign = 0x7fffffffffffffffLL;
+  Lanes largestOf[kChains] = {}, poisonOf[kChains] = {};
   std::size_t i = 0;
+  for (; i + 4 * kChains <= count; i += 4 * kChains) {
+    for (int chain = 0; chain < kChains; ++chain) {
+      Lanes value;
+      std::memcpy(&value, values + i + 4 * chain, sizeof value);
+      const Lanes magnitude = reinterpret_cast<Lanes>(reinterpret_cast<LaneBits>(value) & kAllButSign);
+      largestOf[chain] = magnitude > largestOf[chain] ? magnitude : largestOf[chain];
+      poisonOf[chain] += value * 0.0;
+    }
+  }
   for (; i + 4 <= count; i += 4) {
     Lanes value;
     std::memcpy(&value, values + i, sizeof value);
-    const Lanes magnitude = value < 0.0 ? -value : value;
-    largest = magnitude > largest ? magnitude : largest;
-    poison += value * 0.0;
+    const Lanes magnitude = reinterpret_cast<Lanes>(reinterpret_cast<LaneBits>(value) & kAllButSign);
+    largestOf[0] = magnitude > largestOf[0] ? magnitude : largestOf[0];
+    poisonOf[0] += value * 0.0;
+  }
+  Lanes largest = largestOf[0], poison = poisonOf[0];
+  for (int chain = 1; chain < kChains; ++chain) {
+    largest = largestOf[chain] > largest ? largestOf[chain] : largest;
+    poison += poisonOf[chain];
   }
   ScanResult result;
   double tailPoison = 0.0;
