@@ -46,6 +46,9 @@ def kernel_times(benchmarks, repetitions):
         for _, name, counter, _ in KERNELS:
             if entry["name"] == name:
                 runs.setdefault(name, []).append(entry[counter] * 1e9)  # s per step → ns
+    missing = [name for _, name, _, _ in KERNELS if name not in runs]
+    if missing:
+        sys.exit(f"benchmark_targets.py: {benchmarks} has no benchmark named {', '.join(missing)} (an older build?)")
     return {name: (min(values), statistics.median(values)) for name, values in runs.items()}
 
 
