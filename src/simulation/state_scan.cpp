@@ -19,9 +19,8 @@ typedef long long LaneBits __attribute__((vector_size(32)));
 // x·0 is 0 for every finite x and NaN for NaN and ±∞, so the lane sums of x·0 are 0 exactly when all
 // values are finite; |x| and the select-max are exact, so the result does not depend on the lane order.
 // Four running maxima and sums side by side: each is a chain of dependent operations (4 cycles a
-// link), and with one chain the scan of the rig's pipe (1 524 values every 32 steps) waited on it:
-// 2.9 % of the reference run's samples (perf record), the scan of 16 values a link of each chain
-// instead of 4 about a quarter of that.
+// link). With one chain the scan of the rig's pipe (1 524 values every 32 steps) waited on it, 2.9 %
+// of the reference run's samples (perf record); with four, and |x| by the sign bit, 1.1 %.
 SURGE_HOT_LOOP ScanResult scanValues(const double* __restrict values, std::size_t count) {
   constexpr int kChains = 4;
   // |x| by clearing the sign bit: one operation where `x < 0 ? −x : x` took three (compare, negate,
