@@ -8,18 +8,19 @@ run's process CPU time and its ratio to the bare MOC loop of the same case. docs
 
 Kernels: the minimum over the repetitions of Google Benchmark's ns per node-step (or particle-step),
 the run least disturbed by the rest of the machine, and the median beside it. Processes: the minimum
-and median CPU time (user + system) over the runs, as scripts/process-time.py measures it. Run on a
+and median CPU time (user + system) over the runs (scripts/process_timing.py, as for scripts/process-time.py). Run on a
 quiet machine; this is a report, not a test (its exit status is 0 whatever it finds, unless a
 command fails).
 """
 import argparse
 import json
 import pathlib
-import resource
 import statistics
 import subprocess
 import sys
 import tempfile
+
+from process_timing import process_times
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 REFERENCE = ROOT / "networks" / "martins2016_test1.yaml"
@@ -54,13 +55,8 @@ def kernel_times(benchmarks, repetitions):
 
 def process_cpu_ms(command, runs):
     """(minimum, median) process CPU time of `command` in ms over `runs` runs."""
-    cpu = []
-    for _ in range(runs):
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpu.append(((after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)) * 1e3)
-    return min(cpu), statistics.median(cpu)
+    cpu, _ = process_times(command, runs)
+    return min(cpu) * 1e3, statistics.median(cpu) * 1e3
 
 
 def mark(met):

@@ -6,11 +6,10 @@ times. docs/performance.md quotes it for `surge run`, `surge --help` and the bar
     /usr/bin/python3 scripts/process-time.py [--runs 15] [--label TEXT] COMMAND [ARGS...]
 """
 import argparse
-import resource
 import statistics
-import subprocess
 import sys
-import time
+
+from process_timing import process_times
 
 
 def main():
@@ -21,14 +20,7 @@ def main():
     args = parser.parse_args()
     if not args.command:
         parser.error("a command to time is required")
-    cpu, wall = [], []
-    for _ in range(args.runs):
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        start = time.perf_counter()
-        subprocess.run(args.command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
-        wall.append(time.perf_counter() - start)
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpu.append((after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime))
+    cpu, wall = process_times(args.command, args.runs)
     label = args.label or " ".join(args.command)
     print(f"{label}: process CPU time over {args.runs} runs: min {min(cpu) * 1e3:.1f} ms, median "
           f"{statistics.median(cpu) * 1e3:.1f} ms; wall min {min(wall) * 1e3:.1f} ms, median "

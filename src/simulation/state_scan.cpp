@@ -19,8 +19,9 @@ typedef long long LaneBits __attribute__((vector_size(32)));
 // x·0 is 0 for every finite x and NaN for NaN and ±∞, so the lane sums of x·0 are 0 exactly when all
 // values are finite; |x| and the select-max are exact, so the result does not depend on the lane order.
 // Four running maxima and sums side by side: each is a chain of dependent operations (4 cycles a
-// link). With one chain the scan of the rig's pipe (1 524 values every 32 steps) waited on it, 2.9 %
-// of the reference run's samples (perf record); with four, and |x| by the sign bit, 1.1 %.
+// link). With one chain the scan of the rig's pipe (1 524 values every 32 steps) waited on it: 2.9 %
+// of the reference run's samples, 1.1–1.2 % with four and |x| by the sign bit (perf record -e
+// cpu-clock over 20 runs).
 SURGE_HOT_LOOP ScanResult scanValues(const double* __restrict values, std::size_t count) {
   constexpr int kChains = 4;
   // |x| by clearing the sign bit: one operation where `x < 0 ? −x : x` took three (compare, negate,
@@ -38,13 +39,7 @@ SURGE_HOT_LOOP ScanResult scanValues(const double* __restrict values, std::size_
       poisonOf[chain] += value * 0.0;
     }
   }
-  for (; i + 4 <= count; i += 4) {
-    Lanes value;
-    std::memcpy(&value, values + i, sizeof value);
-    const Lanes magnitude = reinterpret_cast<Lanes>(reinterpret_cast<LaneBits>(value) & kAllButSign);
-    largestOf[0] = magnitude > largestOf[0] ? magnitude : largestOf[0];
-    poisonOf[0] += value * 0.0;
-  }
+  // The last count % 16 values (at most 15) one by one, below.
   Lanes largest = largestOf[0], poison = poisonOf[0];
   for (int chain = 1; chain < kChains; ++chain) {
     largest = largestOf[chain] > largest ? largestOf[chain] : largest;

@@ -1,6 +1,6 @@
 // The failure check's fast pass over a pipe's values (simulation/state_scan.hpp): whether all are
-// finite and the largest magnitude, for every count through the scan's blocks of 16 and 4 values and
-// its single tail values, with the bad value or the largest at every position.
+// finite and the largest magnitude, for every count through the scan's blocks of 16 values and its
+// single tail values, with the bad value or the largest at every position.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +12,7 @@
 namespace surge {
 namespace {
 
-// Counts through two blocks of 16, each remainder of blocks of 4 and singles, and the rig's pipe.
+// Counts through two blocks of 16 and every tail of 0 to 15 single values, and the rig's pipe.
 std::vector<std::size_t> counts() {
   std::vector<std::size_t> result;
   for (std::size_t n = 0; n <= 40; ++n) result.push_back(n);
