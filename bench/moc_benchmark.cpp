@@ -3,6 +3,7 @@
 // (docs/performance.md, docs/friction.md quote the numbers).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -10,6 +11,7 @@
 #include "segment/moc_segment.hpp"
 #include "surge/loader.hpp"
 #include "surge/simulation.hpp"
+#include "util/cache_aligned_array.hpp"
 
 namespace surge {
 namespace {
@@ -42,8 +44,15 @@ void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const F
   parameters.steadyFriction = built.steady;
   parameters.stretches = stretches;
   MocSegment segment(parameters, std::move(built.unsteady), 46.14, 46.0, flow);
-  std::vector<double> highest(segment.heads()), lowest(segment.heads());
-  if (envelope) segment.trackEnvelope(highest.data(), lowest.data());
+  // The extremes laid out as the recorder lays out those a segment tracks: each on a cache line
+  // plus seven doubles, so that point 1, where the kernel's vector stores start, begins a line.
+  const std::size_t padded = roundUpToCacheLines(segment.heads().size() + kDoublesPerCacheLine - 1);
+  CacheAlignedArray extremes(2 * padded);
+  double* highest = extremes.data() + kDoublesPerCacheLine - 1;
+  double* lowest = highest + padded;
+  std::copy(segment.heads().begin(), segment.heads().end(), highest);
+  std::copy(segment.heads().begin(), segment.heads().end(), lowest);
+  if (envelope) segment.trackEnvelope(highest, lowest);
   // Ends alternate between two states so the flow keeps changing (the history terms see real work).
   const EndState start{46.14, -flow}, ends[2] = {{46.0, flow}, {60.0, 0.5 * flow}};
   long step = 0;

@@ -216,7 +216,8 @@ Recorder::Recorder(const NetworkDefinition& network, const TimeStepPlan& plan) :
   indexByPipe(r.envelopes, envelopeStart_, envelopeOfPipe_);
   std::size_t envelopeDoubles = 0;
   for (const Recording::Envelope& envelope : r.envelopes) {
-    const std::size_t padded = roundUpToCacheLines(envelope.position.size());
+    // Room for the shift attachEnvelopes gives an envelope that its segment tracks.
+    const std::size_t padded = roundUpToCacheLines(envelope.position.size() + kTrackedEnvelopeShift);
     envelopeOffset_.push_back(envelopeDoubles);
     envelopePadded_.push_back(padded);
     envelopeDoubles += 2 * padded;
@@ -563,7 +564,22 @@ void Recorder::attachEnvelopes(const std::vector<std::unique_ptr<PipeSegment>>& 
     const int pipe = recording_.envelopes[k].pipe;
     if (pipeTracked[pipe]) continue;  // a pipe listed twice: its segment keeps the first only
     double* highest = envelopeBase() + envelopeOffset_[k];
-    envelopeInSegment_[k] = pipeTracked[pipe] = segments[pipe]->trackEnvelope(highest, highest + envelopePadded_[k]);
+    double* lowest = highest + envelopePadded_[k];
+    const std::size_t points = recording_.envelopes[k].position.size();
+    // A segment folds its interior points 1 … n − 1 into the extremes, with vector stores from
+    // point 1: move the extremes recorded so far (step 0's) so that point 1, not point 0, starts a
+    // cache line, and those stores take one line each instead of straddling two (6 % off the
+    // envelope kernel at the rig's 761 reaches, 3 % off the reference run; docs/performance.md
+    // §Kernels).
+    std::copy_backward(highest, highest + points, highest + kTrackedEnvelopeShift + points);
+    std::copy_backward(lowest, lowest + points, lowest + kTrackedEnvelopeShift + points);
+    if (segments[pipe]->trackEnvelope(highest + kTrackedEnvelopeShift, lowest + kTrackedEnvelopeShift)) {
+      envelopeInSegment_[k] = pipeTracked[pipe] = 1;
+      envelopeOffset_[k] += kTrackedEnvelopeShift;
+    } else {
+      std::copy(highest + kTrackedEnvelopeShift, highest + kTrackedEnvelopeShift + points, highest);
+      std::copy(lowest + kTrackedEnvelopeShift, lowest + kTrackedEnvelopeShift + points, lowest);
+    }
   }
 }
 

@@ -11,6 +11,7 @@
 #include "surge/end_relation.hpp"
 #include "surge/recording_sink.hpp"
 #include "surge/simulation.hpp"
+#include "util/cache_aligned_array.hpp"
 
 namespace surge {
 
@@ -179,12 +180,15 @@ class Recorder {
   // likewise for envelopes, so that recordPipes finds those of its range without a search.
   std::vector<int> profileStart_, profileOfPipe_, envelopeStart_, envelopeOfPipe_;
   // The envelopes' running extremes while the run steps: envelope k's highest values start at
-  // envelopeBase() + envelopeOffset_[k] and its lowest values a padded length after, each on a
-  // 64-byte boundary, so that the update at every step stores whole cache lines (the Recording's
-  // own vectors are wherever malloc put them: their split stores made the update 2.3× slower,
-  // 18 % of the reference run). Copied to the Recording whenever it is read.
+  // envelopeBase() + envelopeOffset_[k] and its lowest values a padded length after. Each region
+  // starts on a 64-byte boundary, so that the update's vector stores take whole cache lines (the
+  // Recording's own vectors are wherever malloc put them: their split stores made the update 2.3×
+  // slower, 18 % of the reference run). An envelope that recordPipes updates, from point 0, starts
+  // at its region's start; one that its segment tracks, whose stores start at point 1, starts
+  // kTrackedEnvelopeShift doubles in (attachEnvelopes). Copied to the Recording whenever it is read.
   std::vector<double> envelopeStorage_;
-  std::vector<std::size_t> envelopeOffset_, envelopePadded_;  // [envelope], in doubles
+  static constexpr std::size_t kTrackedEnvelopeShift = kDoublesPerCacheLine - 1;
+  std::vector<std::size_t> envelopeOffset_, envelopePadded_;  // [envelope], in doubles: where highest starts
   std::vector<char> envelopeInSegment_;  // [envelope]: its segment updates it (attachEnvelopes)
   double* envelopeBase();
   void copyEnvelopesToRecording();
