@@ -559,6 +559,8 @@ const Recording& Recorder::recording() {
 }
 
 void Recorder::attachEnvelopes(const std::vector<std::unique_ptr<PipeSegment>>& segments) {
+  if (envelopesAttached_) return;  // a second pass would move the tracked extremes again
+  envelopesAttached_ = true;
   std::vector<char> pipeTracked(segments.size(), 0);
   for (std::size_t k = 0; k < recording_.envelopes.size(); ++k) {
     const int pipe = recording_.envelopes[k].pipe;

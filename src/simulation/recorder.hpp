@@ -79,7 +79,7 @@ class Recorder {
   void recordPipeEnds(long step, const EndState* endStates, int begin, int end);
   void finishStep(long step, double time, const std::vector<std::unique_ptr<PipeSegment>>& segments);
   // Lets each segment that can keep its pipe's envelope inside its own step (PipeSegment::
-  // trackEnvelope); the others are updated by recordPipes. Call after recording step 0.
+  // trackEnvelope); the others are updated by recordPipes. Call once, after recording step 0.
   void attachEnvelopes(const std::vector<std::unique_ptr<PipeSegment>>& segments);
   // Hands the buffered rows on to the sink.
   void flush();
@@ -190,6 +190,7 @@ class Recorder {
   static constexpr std::size_t kTrackedEnvelopeShift = kDoublesPerCacheLine - 1;
   std::vector<std::size_t> envelopeOffset_, envelopePadded_;  // [envelope], in doubles: where highest starts
   std::vector<char> envelopeInSegment_;  // [envelope]: its segment updates it (attachEnvelopes)
+  bool envelopesAttached_ = false;
   double* envelopeBase();
   void copyEnvelopesToRecording();
   // Whether `step` records a sample row (a profile row): decided once by prepare() for the step it
