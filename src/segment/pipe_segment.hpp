@@ -35,8 +35,9 @@ class PipeSegment {
   virtual void smoothFlow() {}
   // Asks the segment to keep the running extremes of its heads, highest[i] = max(highest[i], H_i)
   // and lowest[i] likewise (points() values each, `h > x ? h : x`), as part of every following
-  // step, where its kernel has the new heads in registers. Returns false when it does not, and the
-  // caller updates them after each step (Recorder, the envelopes of results.h5).
+  // step, where its kernel has the new heads in registers; it touches them in its steps only, never
+  // in this call. Returns false when it does not, and the caller updates them after each step
+  // (Recorder, the envelopes of results.h5).
   virtual bool trackEnvelope(double* highest, double* lowest) {
     (void)highest, (void)lowest;
     return false;

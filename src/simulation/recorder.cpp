@@ -565,23 +565,19 @@ void Recorder::attachEnvelopes(const std::vector<std::unique_ptr<PipeSegment>>& 
   for (std::size_t k = 0; k < recording_.envelopes.size(); ++k) {
     const int pipe = recording_.envelopes[k].pipe;
     if (pipeTracked[pipe]) continue;  // a pipe listed twice: its segment keeps the first only
+    // A segment folds its interior points 1 … n − 1 into the extremes, with vector stores from
+    // point 1: it gets them kTrackedEnvelopeShift doubles into the region, where point 1, not
+    // point 0, starts a cache line, and those stores take one line each instead of straddling two
+    // (the envelope kernel at the rig's 761 reaches 0.55 → 0.52 ns; docs/performance.md §Kernels).
     double* highest = envelopeBase() + envelopeOffset_[k];
     double* lowest = highest + envelopePadded_[k];
+    if (!segments[pipe]->trackEnvelope(highest + kTrackedEnvelopeShift, lowest + kTrackedEnvelopeShift)) continue;
+    // It reads them from its next step on: move step 0's extremes there first.
     const std::size_t points = recording_.envelopes[k].position.size();
-    // A segment folds its interior points 1 … n − 1 into the extremes, with vector stores from
-    // point 1: move the extremes recorded so far (step 0's) so that point 1, not point 0, starts a
-    // cache line, and those stores take one line each instead of straddling two (6 % off the
-    // envelope kernel at the rig's 761 reaches, 3 % off the reference run; docs/performance.md
-    // §Kernels).
     std::copy_backward(highest, highest + points, highest + kTrackedEnvelopeShift + points);
     std::copy_backward(lowest, lowest + points, lowest + kTrackedEnvelopeShift + points);
-    if (segments[pipe]->trackEnvelope(highest + kTrackedEnvelopeShift, lowest + kTrackedEnvelopeShift)) {
-      envelopeInSegment_[k] = pipeTracked[pipe] = 1;
-      envelopeOffset_[k] += kTrackedEnvelopeShift;
-    } else {
-      std::copy(highest + kTrackedEnvelopeShift, highest + kTrackedEnvelopeShift + points, highest);
-      std::copy(lowest + kTrackedEnvelopeShift, lowest + kTrackedEnvelopeShift + points, lowest);
-    }
+    envelopeOffset_[k] += kTrackedEnvelopeShift;
+    envelopeInSegment_[k] = pipeTracked[pipe] = 1;
   }
 }
 
