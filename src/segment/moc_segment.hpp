@@ -51,6 +51,7 @@ class MocSegment final : public PipeSegment {
   }
   // Folds in the current level's interior heads when the last step left them out.
   void settleEnvelope() override;
+  int envelopeVectorStart() const override { return 1; }  // the interior kernel's, points 1 … n − 1
   // Whether the steps go in stretches (inStretches_ below), for the test that compares the two.
   bool stepsInStretches() const { return inStretches_; }
 

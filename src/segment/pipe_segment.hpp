@@ -42,6 +42,10 @@ class PipeSegment {
     (void)highest, (void)lowest;
     return false;
   }
+  // The first point that a tracking segment's kernel folds into the extremes with vector stores:
+  // the caller lays the extremes out so that this point starts a cache line, and those stores take
+  // one line each (Recorder::attachEnvelopes).
+  virtual int envelopeVectorStart() const { return 0; }
   // A segment that tracks its envelope may fold some steps in later (MocSegment: two at a time):
   // folds in whatever it owes, so that the extremes include the current level. Changes no value
   // that a later step would not have given them (folding a level twice is folding it once).

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "segment/envelope.hpp"
 #include "segment/sph_momentum_interior.hpp"
 #include "util/vector_clones.hpp"
 
@@ -171,19 +172,46 @@ SURGE_HOT_LOOP static void momentumKernel(const Steady& steady, int first, int l
   }
 }
 
-template <bool kPlain>
+// With kEnvelope (the step's last stage, every other step): the old level's head (base[i], or
+// Hs[i] in a plain stage, which starts from it) and then the new one folded into the running
+// extremes while the new head is in a register, as the MOC kernel does (`h > x ? h : x`, so the
+// same bits as one update per step).
+template <bool kPlain, bool kEnvelope>
 SURGE_HOT_LOOP static void continuityInterior(int first, int last, double w1, double w2, double headRate,
                                               const double* __restrict Hs, const double* __restrict Q,
                                               const double* __restrict base, double a, double b,
-                                              double* __restrict out) {
+                                              double* __restrict out, double* __restrict highest,
+                                              double* __restrict lowest) {
   for (int i = first; i <= last; ++i) {
     const double gradient = w1 * (Q[i + 1] - Q[i - 1]) + w2 * (Q[i + 2] - Q[i - 2]);
+    double head;
     if constexpr (kPlain) {
-      out[i] = Hs[i] - headRate * gradient;
+      head = Hs[i] - headRate * gradient;
     } else {
-      out[i] = a * base[i] + b * (Hs[i] - headRate * gradient);
+      head = a * base[i] + b * (Hs[i] - headRate * gradient);
+    }
+    out[i] = head;
+    if constexpr (kEnvelope) {
+      const double old = kPlain ? Hs[i] : base[i];  // a plain last stage starts from the old level
+      const double high = old > highest[i] ? old : highest[i];
+      const double low = old < lowest[i] ? old : lowest[i];
+      highest[i] = head > high ? head : high;
+      lowest[i] = head < low ? head : low;
     }
   }
+}
+
+// One continuityInterior for the stage's kind and whether it folds the envelope.
+static void continuityInteriorOf(int first, int last, double w1, double w2, double headRate, const double* Hs,
+                                 const double* Q, const double* base, double a, double b, double* out,
+                                 double* highest, double* lowest) {
+  const bool plain = a == 0.0 && b == 1.0, envelope = highest != nullptr;
+  if (plain) {
+    if (envelope) return continuityInterior<true, true>(first, last, w1, w2, headRate, Hs, Q, base, a, b, out, highest, lowest);
+    return continuityInterior<true, false>(first, last, w1, w2, headRate, Hs, Q, base, a, b, out, nullptr, nullptr);
+  }
+  if (envelope) return continuityInterior<false, true>(first, last, w1, w2, headRate, Hs, Q, base, a, b, out, highest, lowest);
+  continuityInterior<false, false>(first, last, w1, w2, headRate, Hs, Q, base, a, b, out, nullptr, nullptr);
 }
 
 void SphSegment::stageImpedancesOf(const QuasiSteadyFriction& steady, const double* Q, int begin, int end) const {
@@ -249,8 +277,8 @@ SURGE_HOT_LOOP static void continuityKernel(int first, int last, int halfWidth, 
   }
 }
 
-void SphSegment::continuityStage(const double* Hs, const double* Q, const double* base, double a, double b,
-                                 double* out) const {
+bool SphSegment::continuityStage(const double* Hs, const double* Q, const double* base, double a, double b,
+                                 double* out, double* highest, double* lowest) const {
   const int n = parameters_.reaches, K = stencils_.halfWidth();
   for (int i = 1; i < K; ++i) continuityKernel<0, true>(i, i, K, stencils_.gradientRow(i), n, headRate_, Hs, Q, base, a, b, out);
   for (int i = n - K + 1; i < n; ++i) {
@@ -258,18 +286,17 @@ void SphSegment::continuityStage(const double* Hs, const double* Q, const double
   }
   if (K == kDefaultHalfWidth) {
     const double* w = stencils_.gradientRow(K);
-    if (a == 0.0 && b == 1.0) {
-      continuityInterior<true>(K, n - K, w[K + 1], w[K + 2], headRate_, Hs, Q, base, a, b, out);
-    } else {
-      continuityInterior<false>(K, n - K, w[K + 1], w[K + 2], headRate_, Hs, Q, base, a, b, out);
-    }
-  } else {
-    continuityKernel<0, false>(K, n - K, K, stencils_.gradientRow(K), n, headRate_, Hs, Q, base, a, b, out);
+    continuityInteriorOf(K, n - K, w[K + 1], w[K + 2], headRate_, Hs, Q, base, a, b, out, highest, lowest);
+    return highest != nullptr;
   }
+  continuityKernel<0, false>(K, n - K, K, stencils_.gradientRow(K), n, headRate_, Hs, Q, base, a, b, out);
+  return false;
 }
 
 template <class Steady, bool kUnsteady>
-void SphSegment::step(const Steady& steady, const EndState& start, const EndState& end) {
+bool SphSegment::step(const Steady& steady, const EndState& start, const EndState& end, double* highest,
+                      double* lowest) {
+  bool interiorFolded = false;
   const int n = parameters_.reaches;
   const double startFlow = -start.inflow, endFlow = end.inflow;
   auto setEnds = [n](std::vector<double>& heads, std::vector<double>& flows, double h0, double hn, double q0,
@@ -284,18 +311,19 @@ void SphSegment::step(const Steady& steady, const EndState& start, const EndStat
   switch (parameters_.settings.integrator) {
     case SphIntegrator::forward_euler:
       momentumStage<Steady, kUnsteady>(steady, H, Q, Q, 0.0, 1.0, nextFlow_.data());
-      continuityStage(H, Q, H, 0.0, 1.0, nextHead_.data());
+      interiorFolded = continuityStage(H, Q, H, 0.0, 1.0, nextHead_.data(), highest, lowest);
       break;
     case SphIntegrator::symplectic_euler:
       if (inStretches_) {
-        symplecticEulerInStretches<Steady, kUnsteady>(steady, startFlow, endFlow);
+        symplecticEulerInStretches<Steady, kUnsteady>(steady, startFlow, endFlow, highest, lowest);
+        interiorFolded = highest != nullptr;
         break;
       }
       // Q from the old level first, then H from the new Q (its end values are the node's).
       momentumStage<Steady, kUnsteady>(steady, H, Q, Q, 0.0, 1.0, nextFlow_.data());
       nextFlow_[0] = startFlow;
       nextFlow_[n] = endFlow;
-      continuityStage(H, nextFlow_.data(), H, 0.0, 1.0, nextHead_.data());
+      interiorFolded = continuityStage(H, nextFlow_.data(), H, 0.0, 1.0, nextHead_.data(), highest, lowest);
       break;
     case SphIntegrator::ssp_rk3: {
       // Shu–Osher form; the stage states are at t + Δt, t + Δt/2, so their end particles take the
@@ -310,11 +338,13 @@ void SphSegment::step(const Steady& steady, const EndState& start, const EndStat
               0.5 * (flow_[0] + startFlow), 0.5 * (flow_[n] + endFlow));
       momentumStage<Steady, kUnsteady>(steady, stage2Head_.data(), stage2Flow_.data(), Q, 1.0 / 3.0, 2.0 / 3.0,
                                        nextFlow_.data());
-      continuityStage(stage2Head_.data(), stage2Flow_.data(), H, 1.0 / 3.0, 2.0 / 3.0, nextHead_.data());
+      interiorFolded = continuityStage(stage2Head_.data(), stage2Flow_.data(), H, 1.0 / 3.0, 2.0 / 3.0,
+                                       nextHead_.data(), highest, lowest);
       break;
     }
   }
   setEnds(nextHead_, nextFlow_, start.head, end.head, startFlow, endFlow);
+  return interiorFolded;
 }
 
 template <class Steady, bool kUnsteady>
@@ -337,7 +367,8 @@ void SphSegment::momentumParticles(const Steady& steady, int first, int last, co
   plainInterior_(interiorCoefficients_, from, to, J, F, H, Q, Q, out);
 }
 
-void SphSegment::continuityParticles(int first, int last, const double* Hs, const double* Q, double* out) const {
+void SphSegment::continuityParticles(int first, int last, const double* Hs, const double* Q, double* out,
+                                     double* highest, double* lowest) const {
   const int n = parameters_.reaches, K = kDefaultHalfWidth;
   for (const int i : {1, n - 1}) {
     if (i < first || i > last) continue;
@@ -346,7 +377,7 @@ void SphSegment::continuityParticles(int first, int last, const double* Hs, cons
   const int from = std::max(first, K), to = std::min(last, n - K);
   if (from > to) return;
   const double* w = stencils_.gradientRow(K);
-  continuityInterior<true>(from, to, w[K + 1], w[K + 2], headRate_, Hs, Q, Hs, 0.0, 1.0, out);
+  continuityInteriorOf(from, to, w[K + 1], w[K + 2], headRate_, Hs, Q, Hs, 0.0, 1.0, out, highest, lowest);
 }
 
 // Stretch by stretch (particles first..last): the quasi-steady impedances of its particles from the
@@ -357,7 +388,8 @@ void SphSegment::continuityParticles(int first, int last, const double* Hs, cons
 // lookup's and the update's vector blocks like their single points), so the values are the same
 // bits as each stage over the whole pipe (tests/unit/sph_stretches_test.cpp).
 template <class Steady, bool kUnsteady>
-void SphSegment::symplecticEulerInStretches(const Steady& steady, double startFlow, double endFlow) {
+void SphSegment::symplecticEulerInStretches(const Steady& steady, double startFlow, double endFlow, double* highest,
+                                            double* lowest) {
   constexpr bool kQuasi = std::is_same_v<Steady, QuasiSteadyFriction>;
   using StageFriction = std::conditional_t<kQuasi, PointImpedance, Steady>;
   const StageFriction stageFriction = [&] {
@@ -387,7 +419,7 @@ void SphSegment::symplecticEulerInStretches(const Steady& steady, double startFl
       lookUp(first, last + 1);
       momentumParticles<StageFriction, kUnsteady>(stageFriction, first, last, H, Q, Qn);
       const int continueTo = top ? n - 1 : last - 2;
-      continuityParticles(continued, continueTo, H, Qn, Hn);
+      continuityParticles(continued, continueTo, H, Qn, Hn, highest, lowest);
       continued = continueTo + 1;
       // The update up to `last` exclusive, a multiple of kStretchPoints: its vector blocks then start
       // on cache lines of the history (one point on, every load and store straddled two, and the
@@ -404,7 +436,7 @@ void SphSegment::symplecticEulerInStretches(const Steady& steady, double startFl
       momentumParticles<StageFriction, kUnsteady>(stageFriction, first, last, H, Q, Qn);
       const int continueFrom = first == 1 ? 1 : first + 2;
       if (continueFrom <= continued) {
-        continuityParticles(continueFrom, continued, H, Qn, Hn);
+        continuityParticles(continueFrom, continued, H, Qn, Hn, highest, lowest);
         continued = continueFrom - 1;
       }
       // From first + 7 on, on a cache line of the history (above); a top stretch of fewer than 7
@@ -418,17 +450,50 @@ void SphSegment::symplecticEulerInStretches(const Steady& steady, double startFl
 }
 
 void SphSegment::advance(const EndState& start, const EndState& end) {
+  // With an envelope, one step leaves the extremes alone and the next folds in both levels, the
+  // interior inside its last continuity stage (as MocSegment does).
+  const bool fold = highest_ != nullptr && envelopeOwed_;
+  if (highest_) envelopeOwed_ = !envelopeOwed_;
+  double* highest = fold ? highest_ : nullptr;
+  double* lowest = fold ? lowest_ : nullptr;
+  bool interiorFolded = false;
   parameters_.steadyFriction.visit([&](const auto& steady) {
     if (unsteadyFriction_) {
-      step<std::decay_t<decltype(steady)>, true>(steady, start, end);
+      interiorFolded = step<std::decay_t<decltype(steady)>, true>(steady, start, end, highest, lowest);
     } else {
-      step<std::decay_t<decltype(steady)>, false>(steady, start, end);
+      interiorFolded = step<std::decay_t<decltype(steady)>, false>(steady, start, end, highest, lowest);
     }
   });
+  if (fold) {
+    // The particles the interior loop does not reach (the ends and their one-sided neighbours), or
+    // all of them where the stencil is not the default one: the old level, then the new.
+    const int n = parameters_.reaches, K = stencils_.halfWidth();
+    auto foldLevels = [&](int begin, int end) {
+      if (begin >= end) return;
+      updateEnvelope(end - begin, head_.data() + begin, highest_ + begin, lowest_ + begin);
+      updateEnvelope(end - begin, nextHead_.data() + begin, highest_ + begin, lowest_ + begin);
+    };
+    if (!interiorFolded) {
+      foldLevels(0, n + 1);
+    } else {
+      foldLevels(0, std::min(K, n + 1));
+      foldLevels(std::max(n - K + 1, K), n + 1);
+    }
+  }
   // In stretches the convolution has been updated stretch by stretch.
   if (unsteadyFriction_ && !inStretches_) unsteadyFriction_->update(nextFlow_.data(), flow_.data());
   head_.swap(nextHead_);
   flow_.swap(nextFlow_);
+}
+
+int SphSegment::envelopeVectorStart() const {
+  return stencils_.halfWidth() == kDefaultHalfWidth ? kDefaultHalfWidth : 0;
+}
+
+void SphSegment::settleEnvelope() {
+  if (!envelopeOwed_) return;
+  updateEnvelope(parameters_.reaches + 1, head_.data(), highest_, lowest_);
+  envelopeOwed_ = false;
 }
 
 void SphSegment::smoothFlow() {

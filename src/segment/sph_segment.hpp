@@ -55,6 +55,19 @@ class SphSegment final : public PipeSegment {
   void advance(const EndState& start, const EndState& end) override;
   // Pre-smoothing (seed §6): replace the interior flows by their CSPM function estimate (eq. 13).
   void smoothFlow() override;
+  // The envelope inside the step, as MocSegment keeps it: every other step folds in the old level's
+  // heads and the new ones, the interior inside the last continuity stage while the new heads are
+  // in registers, instead of the recorder's pass over the heads at every step (docs/performance.md).
+  bool trackEnvelope(double* highest, double* lowest) override {
+    highest_ = highest, lowest_ = lowest;
+    envelopeOwed_ = false;
+    return true;
+  }
+  // Folds in the current level's heads when the last step left them out.
+  void settleEnvelope() override;
+  // The fused interior loop's first particle, K; with a wider stencil every particle is folded after
+  // the step, from particle 0.
+  int envelopeVectorStart() const override;
 
   const std::vector<double>& heads() const override { return head_; }
   const std::vector<double>& flows() const override { return flow_; }
@@ -69,20 +82,26 @@ class SphSegment final : public PipeSegment {
   template <class Steady, bool kUnsteady>
   void momentumStage(const Steady& steady, const double* H, const double* Q, const double* base, double a,
                      double b, double* out) const;
-  // One explicit stage for the head: H_out = a·H_base + b·(H_s − Δt (c²/(gA)) DQ).
-  void continuityStage(const double* Hs, const double* Q, const double* base, double a, double b,
-                       double* out) const;
+  // One explicit stage for the head: H_out = a·H_base + b·(H_s − Δt (c²/(gA)) DQ). With `highest`
+  // (the step's last stage, when it folds the envelope) the interior loop folds H_base, the old
+  // level, and then H_out into the extremes; returns whether it did (the default stencil only).
+  bool continuityStage(const double* Hs, const double* Q, const double* base, double a, double b, double* out,
+                       double* highest = nullptr, double* lowest = nullptr) const;
+  // The step with the chosen integrator; `highest` as for continuityStage, for its last stage.
+  // Returns whether the interior particles K … n − K were folded into the envelope.
   template <class Steady, bool kUnsteady>
-  void step(const Steady& steady, const EndState& start, const EndState& end);
+  bool step(const Steady& steady, const EndState& start, const EndState& end, double* highest, double* lowest);
   // A symplectic-Euler step a stretch of particles at a time (below); the end flows are the node's.
   template <class Steady, bool kUnsteady>
-  void symplecticEulerInStretches(const Steady& steady, double startFlow, double endFlow);
+  void symplecticEulerInStretches(const Steady& steady, double startFlow, double endFlow, double* highest,
+                                  double* lowest);
   // A whole-step (plain) stage on particles first..last only, K = 2: the momentum with `steady` as
   // the stage's friction (PointImpedance for quasi-steady λ), and the continuity.
   template <class Steady, bool kUnsteady>
   void momentumParticles(const Steady& steady, int first, int last, const double* H, const double* Q,
                          double* out) const;
-  void continuityParticles(int first, int last, const double* Hs, const double* Q, double* out) const;
+  void continuityParticles(int first, int last, const double* Hs, const double* Q, double* out, double* highest,
+                           double* lowest) const;
   // Quasi-steady friction: F at particles [begin, end) of the stage from its flows Q, into stageImpedance_.
   void stageImpedancesOf(const QuasiSteadyFriction& steady, const double* Q, int begin, int end) const;
   double unsteadyLossAt(int point) const {
@@ -117,6 +136,9 @@ class SphSegment final : public PipeSegment {
   bool backward_ = false;
   ConvolutionFriction* convolution_ = nullptr;  // the unsteady friction when it is a convolution
   static constexpr int kStretchPoints = 256;
+  double* highest_ = nullptr;  // trackEnvelope: the running extremes of the heads, or null
+  double* lowest_ = nullptr;
+  bool envelopeOwed_ = false;  // the current level's heads are not in the extremes yet
 };
 
 }  // namespace surge

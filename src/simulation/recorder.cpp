@@ -565,18 +565,21 @@ void Recorder::attachEnvelopes(const std::vector<std::unique_ptr<PipeSegment>>& 
   for (std::size_t k = 0; k < recording_.envelopes.size(); ++k) {
     const int pipe = recording_.envelopes[k].pipe;
     if (pipeTracked[pipe]) continue;  // a pipe listed twice: its segment keeps the first only
-    // A segment folds its interior points 1 … n − 1 into the extremes, with vector stores from
-    // point 1: it gets them kTrackedEnvelopeShift doubles into the region, where point 1, not
-    // point 0, starts a cache line, and those stores take one line each instead of straddling two
-    // (the envelope kernel at the rig's 761 reaches 0.55 → 0.52 ns; docs/performance.md §Kernels).
+    // A segment folds its points into the extremes with vector stores from some point on (MOC from
+    // point 1, SPH from 2): it gets them shifted by up to kTrackedEnvelopeShift doubles into the
+    // region, so that this point starts a cache line and those stores take one line each instead of
+    // straddling two (the MOC envelope kernel at the rig's 761 reaches 0.55 → 0.52 ns;
+    // docs/performance.md §Kernels).
+    const auto start = static_cast<std::size_t>(segments[pipe]->envelopeVectorStart());
+    const std::size_t shift = (kDoublesPerCacheLine - start % kDoublesPerCacheLine) % kDoublesPerCacheLine;
     double* highest = envelopeBase() + envelopeOffset_[k];
     double* lowest = highest + envelopePadded_[k];
-    if (!segments[pipe]->trackEnvelope(highest + kTrackedEnvelopeShift, lowest + kTrackedEnvelopeShift)) continue;
+    if (!segments[pipe]->trackEnvelope(highest + shift, lowest + shift)) continue;
     // It reads them from its next step on: move step 0's extremes there first.
     const std::size_t points = recording_.envelopes[k].position.size();
-    std::copy_backward(highest, highest + points, highest + kTrackedEnvelopeShift + points);
-    std::copy_backward(lowest, lowest + points, lowest + kTrackedEnvelopeShift + points);
-    envelopeOffset_[k] += kTrackedEnvelopeShift;
+    std::copy_backward(highest, highest + points, highest + shift + points);
+    std::copy_backward(lowest, lowest + points, lowest + shift + points);
+    envelopeOffset_[k] += shift;
     envelopeInSegment_[k] = pipeTracked[pipe] = 1;
   }
 }

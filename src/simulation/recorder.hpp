@@ -184,8 +184,9 @@ class Recorder {
   // starts on a 64-byte boundary, so that the update's vector stores take whole cache lines (the
   // Recording's own vectors are wherever malloc put them: their split stores made the update 2.3×
   // slower, 18 % of the reference run). An envelope that recordPipes updates, from point 0, starts
-  // at its region's start; one that its segment tracks, whose stores start at point 1, starts
-  // kTrackedEnvelopeShift doubles in (attachEnvelopes). Copied to the Recording whenever it is read.
+  // at its region's start; one that its segment tracks starts up to kTrackedEnvelopeShift doubles
+  // in, so that the point its segment's vector stores start from begins a line (attachEnvelopes).
+  // Copied to the Recording whenever it is read.
   std::vector<double> envelopeStorage_;
   static constexpr std::size_t kTrackedEnvelopeShift = kDoublesPerCacheLine - 1;
   std::vector<std::size_t> envelopeOffset_, envelopePadded_;  // [envelope], in doubles: where highest starts

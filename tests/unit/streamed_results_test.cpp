@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <set>
 #include <thread>
@@ -701,22 +702,51 @@ TEST(StreamedResults, RowsReadBeforeStreamingAreStreamedInOrder) {
 }
 
 // An envelope is the extreme over every step, not over the samples: against the full history of the
-// same run, exactly, at every point, for an MOC pipe (whose kernel keeps its envelope) and for an SPH
-// pipe (the recorder keeps it), through a closure and the reflections after it.
-// Read after an odd and an even number of steps and at the end (an MOC pipe folds its interior
-// heads into the envelope two steps at a time, moc_segment.hpp; reading settles it).
+// same run, exactly, at every point, through a closure and the reflections after it. Both solvers
+// keep it inside their steps (moc_segment.hpp, sph_segment.hpp: two levels every other step, the
+// interior inside the kernel), so every path that does is run: MOC; SPH with each integrator (the
+// last continuity stage folds in the old level and the new one), with a stencil wider than the
+// default (no fused loop: the segment folds all particles after the step), and stepping in
+// stretches (Vardy–Brown friction on 304 reaches, longer than one stretch of 256). Read after an odd and an even number of steps
+// and at the end (reading settles the level a step left out). (Whether an SPH pipe of 304 reaches
+// with a convolution takes the stretches is sph_stretches_test.cpp's to check.)
+struct EnvelopeCase {
+  std::string name;
+  SolverKind solver;
+  double dx;
+  std::optional<FrictionModel> friction;
+  SphSettings sph;
+  double duration = 0.35;  // s: through the closure (0.269–0.303 s)
+};
+
+std::vector<EnvelopeCase> envelopeCases() {
+  SphSettings forward, rk3, wide;
+  forward.integrator = SphIntegrator::forward_euler;
+  forward.force = true;  // unstable at Courant 1: its run ends at 0.02 s, before it grows large
+  rk3.integrator = SphIntegrator::ssp_rk3;
+  wide.smoothingRatio = 2.0;  // support 4 Δx: a half-width of 4, not the default 2
+  return {{"moc", SolverKind::moc, 0.1, std::nullopt, {}},
+          {"sph symplectic Euler", SolverKind::sph, 0.1, std::nullopt, {}},
+          {"sph forward Euler", SolverKind::sph, 0.1, std::nullopt, forward, 0.02},
+          {"sph SSP-RK3", SolverKind::sph, 0.1, std::nullopt, rk3},
+          {"sph wide stencil", SolverKind::sph, 0.1, std::nullopt, wide},
+          {"sph in stretches", SolverKind::sph, 0.05, FrictionModel::vardy_brown, {}}};
+}
+
 TEST(StreamedResults, EnvelopesAreTheExtremesOfEveryStep) {
-  for (const SolverKind solver : {SolverKind::moc, SolverKind::sph}) {
-    NetworkDefinition network = referenceRigWithProfile(0.35);
+  for (const EnvelopeCase& c : envelopeCases()) {
+    NetworkDefinition network = referenceRigWithProfile(c.duration);
     RunOverrides overrides;
     overrides.recordAll = true;
-    overrides.solver = solver;
-    overrides.dx = 0.1;  // 152 reaches: a full history of 4 400 rows, 11 MB
+    overrides.solver = c.solver;
+    overrides.dx = c.dx;  // 0.1 m: 152 reaches, a full history of 4 400 rows, 11 MB
+    overrides.friction = c.friction;
     applyOverrides(network, overrides);
+    network.defaultSph = c.sph;
     Simulation simulation(network);
     const long steps = simulation.plan().steps;
     for (const long readAt : {1L, 2L, 101L, steps - 1, steps}) {
-      SCOPED_TRACE(std::string(solverName(solver)) + ", after step " + std::to_string(readAt));
+      SCOPED_TRACE(c.name + ", after step " + std::to_string(readAt));
       if (readAt == steps) {
         simulation.run();
       } else {
@@ -729,16 +759,20 @@ TEST(StreamedResults, EnvelopesAreTheExtremesOfEveryStep) {
       const std::size_t points = profile.position.size(), rows = profile.time.size();
       ASSERT_EQ(rows, static_cast<std::size_t>(readAt + 1));
       ASSERT_EQ(envelope.headMax.size(), points);
+      std::size_t wrong = 0;
       for (std::size_t i = 0; i < points; ++i) {
         double highest = -INFINITY, lowest = INFINITY;
         for (std::size_t row = 0; row < rows; ++row) {
           highest = std::max(highest, profile.head[row * points + i]);
           lowest = std::min(lowest, profile.head[row * points + i]);
         }
-        EXPECT_EQ(envelope.headMax[i], highest) << " point " << i;
-        EXPECT_EQ(envelope.headMin[i], lowest) << " point " << i;
+        if (envelope.headMax[i] != highest || envelope.headMin[i] != lowest) {
+          if (++wrong <= 3) ADD_FAILURE() << "point " << i << ": " << envelope.headMax[i] << " / " << envelope.headMin[i]
+                                          << " against " << highest << " / " << lowest;
+        }
       }
-      if (readAt == steps) {
+      EXPECT_EQ(wrong, 0u);
+      if (readAt == steps && c.duration > 0.303) {
         EXPECT_GT(envelope.headMax[points - 1], envelope.headMax[0] + 10.0);  // the closure's surge reached the valve end
       }
     }
