@@ -49,6 +49,11 @@ struct SphSettings {
 // under those edges because the edge was measured on one flow and the viscosity switch (eq. 15)
 // makes the scheme nonlinear. Below the minimum, the step operator with its end relations has
 // spectral radius > 1 (at α = 0: boundary modes grow; symplectic Euler blows up within 16 periods).
+// All of it was measured at the default smoothing ratio ψ = 1.4. Other ψ are accepted (the limits
+// are not known there) but not covered: on the same rig at α·Cr = 0.8, symplectic Euler ran 1 s at
+// ψ = 1.0 … 1.8 and diverged at ψ = 2.0 (after 0.086 s) and 2.5 (0.010 s); a failure's likely cause
+// says so (Simulation).
+inline constexpr double kMeasuredSmoothingRatio = 1.4;
 inline constexpr double kSymplecticEulerAlphaCourantLimit = 2.0;
 inline constexpr double kSspRk3AlphaCourantLimit = 2.5;
 inline constexpr double kMinimumAlphaCourant = 0.05;

@@ -578,6 +578,18 @@ struct Simulation::Impl {
         return "likely cause: " + where + " is outside the measured stable range (" + *problem +
                "; it ran because of 'force: true')";
       }
+      if (settings.smoothingRatio != kMeasuredSmoothingRatio) {
+        auto shortNumber = [](double value) {
+          std::ostringstream text;
+          text << value;
+          return text.str();
+        };
+        return "likely cause: " + where + " is inside the stable range measured at smoothing ratio psi = " +
+               shortNumber(kMeasuredSmoothingRatio) + ", but this pipe has psi = " + shortNumber(settings.smoothingRatio) +
+               ", where no stable range was measured (on the seed's rig psi = 2.0 diverges at alpha*Cr = 0.8; "
+               "docs/sph.md §Stability); try psi = 1.4, then check the friction model '" + friction +
+               "' and the valve maneuver";
+      }
       return "likely cause: " + where + " is inside the measured stable range, so check the friction model '" +
              friction + "' and the valve maneuver";
     }

@@ -55,6 +55,29 @@ TEST(FailureDetection, DivergingRunStopsNamingThePipeTimeAndCause) {
   }
 }
 
+// A stable integrator at an α·Cr inside its measured range, but at a smoothing ratio the range was not
+// measured at: the seed's rig with ψ = 2.5 diverges within 0.01 s (sph_settings.hpp). The likely cause
+// names ψ instead of sending the user to the friction model and the maneuver.
+TEST(FailureDetection, UnmeasuredSmoothingRatioIsNamedAsTheLikelyCause) {
+  NetworkDefinition network = loadNetworkFile(testing::sourcePath("networks/martins2016_test1.yaml"));
+  RunOverrides overrides;
+  overrides.solver = SolverKind::sph;
+  applyOverrides(network, overrides);
+  network.defaultSph.smoothingRatio = 2.5;
+  network.duration = 0.05;
+  ASSERT_FALSE(sphStabilityProblem(network.defaultSph, 1.0));  // inside the α·Cr range: it runs unforced
+  Simulation simulation(network);
+  try {
+    simulation.run();
+    FAIL() << "the run at psi = 2.5 did not diverge";
+  } catch (const NumericalFailure& failure) {
+    const std::string message = failure.what();
+    EXPECT_NE(message.find("measured at smoothing ratio psi = 1.4, but this pipe has psi = 2.5"), std::string::npos)
+        << message;
+    EXPECT_EQ(message.find("is inside the measured stable range, so check"), std::string::npos) << message;
+  }
+}
+
 // The same diverging pipe behind a stable MOC pipe and a junction, so that two workers share the
 // network: the failure scan runs per worker in the pipe stage and the whole check only when a scan
 // fails (docs/performance.md §Threads).

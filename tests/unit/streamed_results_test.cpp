@@ -724,7 +724,7 @@ std::vector<EnvelopeCase> envelopeCases() {
   forward.integrator = SphIntegrator::forward_euler;
   forward.force = true;  // unstable at Courant 1: its run ends at 0.02 s, before it grows large
   rk3.integrator = SphIntegrator::ssp_rk3;
-  wide.smoothingRatio = 2.0;  // support 4 Δx: a half-width of 4, not the default 2
+  wide.smoothingRatio = 1.8;  // support 3.6 Δx: a half-width of 3, not the default 2
   return {{"moc", SolverKind::moc, 0.1, std::nullopt, {}},
           {"sph symplectic Euler", SolverKind::sph, 0.1, std::nullopt, {}},
           {"sph forward Euler", SolverKind::sph, 0.1, std::nullopt, forward, 0.02},
