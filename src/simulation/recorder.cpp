@@ -576,10 +576,12 @@ void Recorder::attachEnvelopes(const std::vector<std::unique_ptr<PipeSegment>>& 
     double* lowest = highest + envelopePadded_[k];
     if (!segments[pipe]->trackEnvelope(highest + shift, lowest + shift)) continue;
     // It reads them from its next step on: move step 0's extremes there first.
-    const std::size_t points = recording_.envelopes[k].position.size();
-    std::copy_backward(highest, highest + points, highest + shift + points);
-    std::copy_backward(lowest, lowest + points, lowest + shift + points);
-    envelopeOffset_[k] += shift;
+    if (shift != 0) {
+      const std::size_t points = recording_.envelopes[k].position.size();
+      std::copy_backward(highest, highest + points, highest + shift + points);
+      std::copy_backward(lowest, lowest + points, lowest + shift + points);
+      envelopeOffset_[k] += shift;
+    }
     envelopeInSegment_[k] = pipeTracked[pipe] = 1;
   }
 }

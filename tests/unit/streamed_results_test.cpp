@@ -709,7 +709,11 @@ TEST(StreamedResults, RowsReadBeforeStreamingAreStreamedInOrder) {
 // default (no fused loop: the segment folds all particles after the step), and stepping in
 // stretches (Vardy–Brown friction on 304 reaches, longer than one stretch of 256). Read after an odd and an even number of steps
 // and at the end (reading settles the level a step left out). (Whether an SPH pipe of 304 reaches
-// with a convolution takes the stretches is sph_stretches_test.cpp's to check.)
+// with a convolution takes the stretches is sph_stretches_test.cpp's to check.) In stretches the
+// sweep's direction and the fold both alternate step by step, so an unread run would fold on the
+// backward sweeps only. A read that settles a level moves the folds to the other sweeps: here the
+// steps up to 101 fold on backward sweeps and those after it on forward ones, and both are checked.
+
 struct EnvelopeCase {
   std::string name;
   SolverKind solver;
