@@ -1,12 +1,12 @@
 // Graph and physics checks on a NetworkDefinition, all errors at once, each at the offending line.
 #include <algorithm>
-#include <charconv>
 #include <map>
 #include <numeric>
 #include <set>
 #include <tuple>
 
 #include "surge/loader.hpp"
+#include "util/format_number.hpp"
 
 namespace surge {
 namespace {
@@ -28,14 +28,6 @@ std::string unknownName(const std::string& kind, const std::string& name, const 
   const std::string suggestion = closestName(name, known);
   if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
   return message + " (expected the name of a " + kind + " defined in the file)";
-}
-
-// Shortest text that reads back as the same number: "100.5", not std::to_string's "100.500000",
-// and enough digits to show why 100.0000001 is beyond 100.
-std::string formatNumber(double value) {
-  char buffer[32];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return error == std::errc() ? std::string(buffer, end) : std::to_string(value);
 }
 
 // Checks run one after another over the whole network; the user reads the result in file order.

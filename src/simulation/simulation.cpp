@@ -27,6 +27,7 @@
 #include "simulation/state_scan.hpp"
 #include "simulation/thread_pool.hpp"
 #include "simulation/work_partition.hpp"
+#include "util/format_number.hpp"
 #include "util/stopwatch.hpp"
 #include "surge/friction.hpp"
 #include "surge/valve_maneuver.hpp"
@@ -579,13 +580,8 @@ struct Simulation::Impl {
                "; it ran because of 'force: true')";
       }
       if (settings.smoothingRatio != kMeasuredSmoothingRatio) {
-        auto shortNumber = [](double value) {
-          std::ostringstream text;
-          text << value;
-          return text.str();
-        };
         return "likely cause: " + where + " is inside the stable range measured at smoothing ratio psi = " +
-               shortNumber(kMeasuredSmoothingRatio) + ", but this pipe has psi = " + shortNumber(settings.smoothingRatio) +
+               formatNumber(kMeasuredSmoothingRatio) + ", but this pipe has psi = " + formatNumber(settings.smoothingRatio) +
                ", where no stable range was measured (on the seed's rig psi = 2.0 diverges at alpha*Cr = 0.8; "
                "docs/sph.md §Stability); try psi = 1.4, then check the friction model '" + friction +
                "' and the valve maneuver";
