@@ -277,7 +277,7 @@ SURGE_HOT_LOOP static void continuityKernel(int first, int last, int halfWidth, 
   }
 }
 
-bool SphSegment::continuityStage(const double* Hs, const double* Q, const double* base, double a, double b,
+void SphSegment::continuityStage(const double* Hs, const double* Q, const double* base, double a, double b,
                                  double* out, double* highest, double* lowest) const {
   const int n = parameters_.reaches, K = stencils_.halfWidth();
   for (int i = 1; i < K; ++i) continuityKernel<0, true>(i, i, K, stencils_.gradientRow(i), n, headRate_, Hs, Q, base, a, b, out);
@@ -287,16 +287,14 @@ bool SphSegment::continuityStage(const double* Hs, const double* Q, const double
   if (K == kDefaultHalfWidth) {
     const double* w = stencils_.gradientRow(K);
     continuityInteriorOf(K, n - K, w[K + 1], w[K + 2], headRate_, Hs, Q, base, a, b, out, highest, lowest);
-    return highest != nullptr;
+  } else {
+    continuityKernel<0, false>(K, n - K, K, stencils_.gradientRow(K), n, headRate_, Hs, Q, base, a, b, out);
   }
-  continuityKernel<0, false>(K, n - K, K, stencils_.gradientRow(K), n, headRate_, Hs, Q, base, a, b, out);
-  return false;
 }
 
 template <class Steady, bool kUnsteady>
-bool SphSegment::step(const Steady& steady, const EndState& start, const EndState& end, double* highest,
+void SphSegment::step(const Steady& steady, const EndState& start, const EndState& end, double* highest,
                       double* lowest) {
-  bool interiorFolded = false;
   const int n = parameters_.reaches;
   const double startFlow = -start.inflow, endFlow = end.inflow;
   auto setEnds = [n](std::vector<double>& heads, std::vector<double>& flows, double h0, double hn, double q0,
@@ -311,19 +309,18 @@ bool SphSegment::step(const Steady& steady, const EndState& start, const EndStat
   switch (parameters_.settings.integrator) {
     case SphIntegrator::forward_euler:
       momentumStage<Steady, kUnsteady>(steady, H, Q, Q, 0.0, 1.0, nextFlow_.data());
-      interiorFolded = continuityStage(H, Q, H, 0.0, 1.0, nextHead_.data(), highest, lowest);
+      continuityStage(H, Q, H, 0.0, 1.0, nextHead_.data(), highest, lowest);
       break;
     case SphIntegrator::symplectic_euler:
       if (inStretches_) {
         symplecticEulerInStretches<Steady, kUnsteady>(steady, startFlow, endFlow, highest, lowest);
-        interiorFolded = highest != nullptr;
         break;
       }
       // Q from the old level first, then H from the new Q (its end values are the node's).
       momentumStage<Steady, kUnsteady>(steady, H, Q, Q, 0.0, 1.0, nextFlow_.data());
       nextFlow_[0] = startFlow;
       nextFlow_[n] = endFlow;
-      interiorFolded = continuityStage(H, nextFlow_.data(), H, 0.0, 1.0, nextHead_.data(), highest, lowest);
+      continuityStage(H, nextFlow_.data(), H, 0.0, 1.0, nextHead_.data(), highest, lowest);
       break;
     case SphIntegrator::ssp_rk3: {
       // Shu–Osher form; the stage states are at t + Δt, t + Δt/2, so their end particles take the
@@ -338,13 +335,12 @@ bool SphSegment::step(const Steady& steady, const EndState& start, const EndStat
               0.5 * (flow_[0] + startFlow), 0.5 * (flow_[n] + endFlow));
       momentumStage<Steady, kUnsteady>(steady, stage2Head_.data(), stage2Flow_.data(), Q, 1.0 / 3.0, 2.0 / 3.0,
                                        nextFlow_.data());
-      interiorFolded = continuityStage(stage2Head_.data(), stage2Flow_.data(), H, 1.0 / 3.0, 2.0 / 3.0,
-                                       nextHead_.data(), highest, lowest);
+      continuityStage(stage2Head_.data(), stage2Flow_.data(), H, 1.0 / 3.0, 2.0 / 3.0, nextHead_.data(), highest,
+                      lowest);
       break;
     }
   }
   setEnds(nextHead_, nextFlow_, start.head, end.head, startFlow, endFlow);
-  return interiorFolded;
 }
 
 template <class Steady, bool kUnsteady>
@@ -456,12 +452,11 @@ void SphSegment::advance(const EndState& start, const EndState& end) {
   if (highest_) envelopeOwed_ = !envelopeOwed_;
   double* highest = fold ? highest_ : nullptr;
   double* lowest = fold ? lowest_ : nullptr;
-  bool interiorFolded = false;
   parameters_.steadyFriction.visit([&](const auto& steady) {
     if (unsteadyFriction_) {
-      interiorFolded = step<std::decay_t<decltype(steady)>, true>(steady, start, end, highest, lowest);
+      step<std::decay_t<decltype(steady)>, true>(steady, start, end, highest, lowest);
     } else {
-      interiorFolded = step<std::decay_t<decltype(steady)>, false>(steady, start, end, highest, lowest);
+      step<std::decay_t<decltype(steady)>, false>(steady, start, end, highest, lowest);
     }
   });
   if (fold) {
@@ -473,7 +468,7 @@ void SphSegment::advance(const EndState& start, const EndState& end) {
       updateEnvelope(end - begin, head_.data() + begin, highest_ + begin, lowest_ + begin);
       updateEnvelope(end - begin, nextHead_.data() + begin, highest_ + begin, lowest_ + begin);
     };
-    if (!interiorFolded) {
+    if (!foldsInsideContinuity()) {
       foldLevels(0, n + 1);
     } else {
       foldLevels(0, std::min(K, n + 1));
@@ -486,9 +481,9 @@ void SphSegment::advance(const EndState& start, const EndState& end) {
   flow_.swap(nextFlow_);
 }
 
-int SphSegment::envelopeVectorStart() const {
-  return stencils_.halfWidth() == kDefaultHalfWidth ? kDefaultHalfWidth : 0;
-}
+bool SphSegment::foldsInsideContinuity() const { return stencils_.halfWidth() == kDefaultHalfWidth; }
+
+int SphSegment::envelopeVectorStart() const { return foldsInsideContinuity() ? kDefaultHalfWidth : 0; }
 
 void SphSegment::settleEnvelope() {
   if (!envelopeOwed_) return;

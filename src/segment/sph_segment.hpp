@@ -84,13 +84,12 @@ class SphSegment final : public PipeSegment {
                      double b, double* out) const;
   // One explicit stage for the head: H_out = a·H_base + b·(H_s − Δt (c²/(gA)) DQ). With `highest`
   // (the step's last stage, when it folds the envelope) the interior loop folds H_base, the old
-  // level, and then H_out into the extremes; returns whether it did (the default stencil only).
-  bool continuityStage(const double* Hs, const double* Q, const double* base, double a, double b, double* out,
+  // level, and then H_out into the extremes, where foldsInsideContinuity().
+  void continuityStage(const double* Hs, const double* Q, const double* base, double a, double b, double* out,
                        double* highest = nullptr, double* lowest = nullptr) const;
   // The step with the chosen integrator; `highest` as for continuityStage, for its last stage.
-  // Returns whether the interior particles K … n − K were folded into the envelope.
   template <class Steady, bool kUnsteady>
-  bool step(const Steady& steady, const EndState& start, const EndState& end, double* highest, double* lowest);
+  void step(const Steady& steady, const EndState& start, const EndState& end, double* highest, double* lowest);
   // A symplectic-Euler step a stretch of particles at a time (below); the end flows are the node's.
   template <class Steady, bool kUnsteady>
   void symplecticEulerInStretches(const Steady& steady, double startFlow, double endFlow, double* highest,
@@ -102,6 +101,9 @@ class SphSegment final : public PipeSegment {
                          double* out) const;
   void continuityParticles(int first, int last, const double* Hs, const double* Q, double* out, double* highest,
                            double* lowest) const;
+  // Whether the last continuity stage folds the interior particles K … n − K into the envelope
+  // (the default stencil's loop); otherwise advance folds every particle after the step.
+  bool foldsInsideContinuity() const;
   // Quasi-steady friction: F at particles [begin, end) of the stage from its flows Q, into stageImpedance_.
   void stageImpedancesOf(const QuasiSteadyFriction& steady, const double* Q, int begin, int end) const;
   double unsteadyLossAt(int point) const {
