@@ -8,4 +8,15 @@ namespace surge {
 // The arrays must not overlap.
 void updateEnvelope(int points, const double* heads, double* highest, double* lowest);
 
+// One point's extremes folded with an older head and then a newer one, the same comparisons in the
+// same order as two updateEnvelope calls: for the kernels that keep their pipe's envelope two
+// levels at a time, every other step (the MOC interior, the SPH continuity), while both heads are
+// in registers.
+[[gnu::always_inline]] inline void foldTwoLevels(double older, double newer, double& highest, double& lowest) {
+  const double high = older > highest ? older : highest;
+  const double low = older < lowest ? older : lowest;
+  highest = newer > high ? newer : high;
+  lowest = newer < low ? newer : low;
+}
+
 }  // namespace surge

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "segment/envelope.hpp"
+
 namespace surge {
 
 namespace {
@@ -44,13 +46,7 @@ template <bool kEnvelope>
                                               double* __restrict highest, double* __restrict lowest) {
   Hn[i] = head;
   Qn[i] = flow;
-  if constexpr (kEnvelope) {
-    const double old = H[i];
-    const double high = old > highest[i] ? old : highest[i];
-    const double low = old < lowest[i] ? old : lowest[i];
-    highest[i] = head > high ? head : high;
-    lowest[i] = head < low ? head : low;
-  }
+  if constexpr (kEnvelope) foldTwoLevels(H[i], head, highest[i], lowest[i]);
 }
 
 // With friction every point divides, Q_P = (C_P − C_M)/(B_P + B_M), and a double division takes about

@@ -191,13 +191,8 @@ SURGE_HOT_LOOP static void continuityInterior(int first, int last, double w1, do
       head = a * base[i] + b * (Hs[i] - headRate * gradient);
     }
     out[i] = head;
-    if constexpr (kEnvelope) {
-      const double old = kPlain ? Hs[i] : base[i];  // a plain last stage starts from the old level
-      const double high = old > highest[i] ? old : highest[i];
-      const double low = old < lowest[i] ? old : lowest[i];
-      highest[i] = head > high ? head : high;
-      lowest[i] = head < low ? head : low;
-    }
+    // A plain last stage starts from the old level as Hs, a blended one as base.
+    if constexpr (kEnvelope) foldTwoLevels(kPlain ? Hs[i] : base[i], head, highest[i], lowest[i]);
   }
 }
 
