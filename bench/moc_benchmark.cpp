@@ -96,6 +96,11 @@ void mocInteriorEnvelope(benchmark::State& state) {
 BENCHMARK(mocInteriorEnvelope)->Name("BM_MocInteriorEnvelope")->ArgsProduct({{1, 3}, {761}})->ArgNames({"model", "reaches"});
 
 BENCHMARK(mocInterior)->Name("BM_MocInterior")->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {761, 10000}})->ArgNames({"model", "reaches"});
+// Short pipes, as a large network's are (the 10 226-pipe grid at dx = 10 m: 10–20 reaches), with
+// steady and quasi-steady friction: what a step costs a pipe whose interior is one or two blocks of
+// the kernel, where a long pipe's time per node-step is its per-point part alone (docs/performance.md
+// §Scaling: the per-pipe term of the cost model).
+BENCHMARK(mocInterior)->Name("BM_MocShortPipe")->ArgsProduct({{1, 2}, {15, 40}})->ArgNames({"model", "reaches"});
 
 // The same step in stretches (MocSegment::advanceInStretches) and as one pass of each stage over the
 // whole pipe, in one binary: quasi-steady λ alone, the 10-term convolution, Vardy–Brown.
