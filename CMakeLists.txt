@@ -50,6 +50,7 @@ endif()
 add_library(surge
   src/io/diagnostics.cpp
   src/io/yaml_loader.cpp
+  src/io/yaml_tree.cpp
   src/io/results_writer.cpp
   src/io/file_thread.cpp
   src/io/storage_exchange.cpp
@@ -111,7 +112,7 @@ if(SURGE_VECTOR_CLONES)
 endif()
 target_link_libraries(surge
   PUBLIC Eigen3::Eigen
-  PRIVATE surge_options surge::yaml_cpp nlohmann_json::nlohmann_json surge::hdf5 Threads::Threads)
+  PRIVATE surge_options surge::yaml_cpp surge::libyaml nlohmann_json::nlohmann_json surge::hdf5 Threads::Threads)
 
 add_executable(surge_cli src/cli/main.cpp src/cli/progress.cpp src/cli/study_commands.cpp
   src/cli/regress_command.cpp)

@@ -1,17 +1,24 @@
 # Static linking of the run-time dependencies (option SURGE_STATIC_DEPENDENCIES, docs/performance.md).
 #
-# Defines surge::yaml_cpp and surge::hdf5: the static archives of Debian's libyaml-cpp-dev and
-# libhdf5-dev with the compression libraries HDF5's filters need (zlib, szip/libaec), or the shared
+# Defines surge::yaml_cpp, surge::libyaml and surge::hdf5: the static archives of Debian's
+# libyaml-cpp-dev, libyaml-dev and libhdf5-dev with the compression libraries HDF5's filters need (zlib, szip/libaec), or the shared
 # targets of find_package when the option is off. HDF5's read-only S3 driver (the reason the shared
 # library needs libcurl) is never referenced by surge, so the static link leaves it and libcurl out.
 
 add_library(surge_yaml_cpp INTERFACE)
 add_library(surge::yaml_cpp ALIAS surge_yaml_cpp)
+# libyaml (Debian's libyaml-dev), the network loader's parser (src/io/yaml_tree.hpp): found by
+# pkg-config, as it ships no CMake package; its archive when linking statically.
+add_library(surge_libyaml INTERFACE)
+add_library(surge::libyaml ALIAS surge_libyaml)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)
 add_library(surge_hdf5 INTERFACE)
 add_library(surge::hdf5 ALIAS surge_hdf5)
 
 if(NOT SURGE_STATIC_DEPENDENCIES)
   target_link_libraries(surge_yaml_cpp INTERFACE yaml-cpp)
+  target_link_libraries(surge_libyaml INTERFACE PkgConfig::LIBYAML)
   target_link_libraries(surge_hdf5 INTERFACE hdf5::hdf5_cpp hdf5::hdf5)
   return()
 endif()
@@ -26,6 +33,9 @@ function(surge_find_static_archive variable name)
 endfunction()
 
 surge_find_static_archive(SURGE_YAML_CPP_ARCHIVE yaml-cpp)
+surge_find_static_archive(SURGE_LIBYAML_ARCHIVE yaml ${LIBYAML_LIBRARY_DIRS})
+target_include_directories(surge_libyaml INTERFACE ${LIBYAML_INCLUDE_DIRS})
+target_link_libraries(surge_libyaml INTERFACE ${SURGE_LIBYAML_ARCHIVE})
 surge_find_static_archive(SURGE_ZLIB_ARCHIVE z)
 surge_find_static_archive(SURGE_SZIP_ARCHIVE sz)
 surge_find_static_archive(SURGE_AEC_ARCHIVE aec)

@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   g++ cmake ninja-build pkg-config
-  libeigen3-dev libyaml-cpp-dev libhdf5-dev nlohmann-json3-dev libcli11-dev
+  libeigen3-dev libyaml-cpp-dev libyaml-dev libhdf5-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-scipy python3-matplotlib python3-h5py python3-yaml hdf5-tools
 )

@@ -32,3 +32,5 @@ surge_add_test_suite(surge_golden_tests golden ${golden_sources})
 surge_add_test_suite(surge_stability_tests stability ${stability_sources})
 # The streamed results.h5 tests read the file back with the HDF5 C++ API.
 target_link_libraries(surge_unit_tests PRIVATE hdf5::hdf5_cpp hdf5::hdf5)
+# The YAML tree test compares the loader's trees with yaml-cpp's own.
+target_link_libraries(surge_unit_tests PRIVATE surge::yaml_cpp)

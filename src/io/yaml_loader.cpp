@@ -12,6 +12,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "io/yaml_tree.hpp"
 #include "surge/loader.hpp"
 #include "surge/valve_maneuver.hpp"
 #include "surge/weighting.hpp"
@@ -30,22 +31,29 @@ struct ReadContext {
   std::string file;
   DiagnosticList diagnostics;
 
-  SourceLocation at(const YAML::Node& node) const {
-    const YAML::Mark mark = node.Mark();
+  SourceLocation at(const YamlValue& node) const {
+    const YamlMark mark = node.Mark();
     if (mark.line < 0) return {file, 0, 0};
     return {file, mark.line + 1, mark.column + 1};
   }
-  void error(const YAML::Node& node, std::string message) { diagnostics.error(at(node), std::move(message)); }
+  void error(const YamlValue& node, std::string message) { diagnostics.error(at(node), std::move(message)); }
 };
 
-std::string describeKind(const YAML::Node& node) {
+std::string describeKind(const YamlValue& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    case YamlKind::map: return "a mapping";
+    case YamlKind::sequence: return "a list";
+    case YamlKind::null: return "nothing";
+    case YamlKind::scalar: return "'" + node.Scalar() + "'";
     default: return "an undefined value";
   }
+}
+
+// A scalar as yaml-cpp converts it (YAML::convert<T>: numbers through a stream, booleans from
+// true/yes/on and their kin), so that the file reads as it did when yaml-cpp parsed it.
+template <class T>
+bool decodeScalar(const YamlValue& value, T& result) {
+  return value.IsScalar() && YAML::convert<T>::decode(YAML::Node(value.Scalar()), result);
 }
 
 // Units are written "m", "m/s", ... or, for pure numbers, "-" with an optional note such as
@@ -63,7 +71,7 @@ std::string withUnit(const std::string& value, const std::string& unit) {
 // values. Every accessor returns an empty optional after reporting a problem.
 class MapReader {
  public:
-  MapReader(ReadContext& context, const YAML::Node& map, std::string what, std::vector<std::string> knownKeys)
+  MapReader(ReadContext& context, const YamlValue& map, std::string what, std::vector<std::string> knownKeys)
       : context_(context), map_(map), what_(std::move(what)), known_(std::move(knownKeys)) {
     if (!map_.IsMap()) {
       context_.error(map_, what_ + " must be a mapping of keys to values (got " + describeKind(map_) + ")");
@@ -71,7 +79,7 @@ class MapReader {
       return;
     }
     std::map<std::string, SourceLocation> firstSeen;
-    for (auto it = map_.begin(); it != map_.end(); ++it) {
+    for (auto it = map_.entries().begin(); it != map_.entries().end(); ++it) {
       if (!it->first.IsScalar()) {
         // A list or mapping used as a key ("? [a, b]: 1") has no name to report or look up.
         context_.error(it->first, "a key in " + what_ + " must be a plain name (got " + describeKind(it->first) +
@@ -79,8 +87,8 @@ class MapReader {
         continue;
       }
       const std::string key = it->first.Scalar();
-      // yaml-cpp keeps both entries of a repeated key but lookups see only the first, so the
-      // second value would be silently ignored.
+      // YAML keeps both entries of a repeated key but lookups see only the first, so the second
+      // value would be silently ignored.
       const auto [first, inserted] = firstSeen.emplace(key, context_.at(it->first));
       if (!inserted) {
         context_.error(it->first, "duplicate key '" + key + "' in " + what_ + ", first given at " +
@@ -102,10 +110,10 @@ class MapReader {
 
   bool valid() const { return valid_; }
   bool has(const std::string& key) const {
-    const YAML::Node& entry = value(key);
+    const YamlValue& entry = value(key);
     return valid_ && entry && !entry.IsNull();
   }
-  YAML::Node node(const std::string& key) const { return valid_ ? value(key) : YAML::Node(); }
+  YamlValue node(const std::string& key) const { return valid_ ? value(key) : YamlValue(); }
   SourceLocation locationOf(const std::string& key) const {
     return has(key) ? context_.at(value(key)) : context_.at(map_);
   }
@@ -113,7 +121,7 @@ class MapReader {
 
   // A key written with nothing after it ("head:"): present, but its value is null.
   bool blank(const std::string& key) const {
-    const YAML::Node& entry = value(key);
+    const YamlValue& entry = value(key);
     return valid_ && entry && entry.IsNull();
   }
 
@@ -135,7 +143,7 @@ class MapReader {
       if ((required || blank(key)) && valid_) missing(key, expected);
       return std::nullopt;
     }
-    const YAML::Node& value = this->value(key);
+    const YamlValue& value = this->value(key);
     if (!value.IsScalar()) {
       context_.error(value, "'" + key + "' in " + what_ + " must be a single value (got " + describeKind(value) + ")");
       return std::nullopt;
@@ -176,10 +184,10 @@ class MapReader {
     return numberFrom(context_, value(key), "'" + key + "' in " + what_, sign, unit);
   }
 
-  static std::optional<double> numberFrom(ReadContext& context, const YAML::Node& value, const std::string& what,
+  static std::optional<double> numberFrom(ReadContext& context, const YamlValue& value, const std::string& what,
                                           Sign sign, const std::string& unit) {
     double number = 0.0;
-    if (!value.IsScalar() || !YAML::convert<double>::decode(value, number)) {
+    if (!decodeScalar(value, number)) {
       context.error(value, what + " must be a number" + inUnit(unit) + " (got " + describeKind(value) + ")");
       return std::nullopt;
     }
@@ -203,9 +211,9 @@ class MapReader {
       if (blank(key)) missing(key, "a whole number ≥ 1");
       return std::nullopt;
     }
-    const YAML::Node& value = this->value(key);
+    const YamlValue& value = this->value(key);
     long long count = 0;
-    if (!value.IsScalar() || !YAML::convert<long long>::decode(value, count) || count < 1 || count > 100000000) {
+    if (!decodeScalar(value, count) || count < 1 || count > 100000000) {
       context_.error(value, "'" + key + "' in " + what_ + " must be a whole number ≥ 1 (got " + describeKind(value) + ")");
       return std::nullopt;
     }
@@ -218,9 +226,9 @@ class MapReader {
       if (blank(key)) missing(key, "a whole number ≥ 0");
       return std::nullopt;
     }
-    const YAML::Node& value = this->value(key);
+    const YamlValue& value = this->value(key);
     long long number = 0;
-    if (!value.IsScalar() || !YAML::convert<long long>::decode(value, number) || number < 0 || number > 100000000) {
+    if (!decodeScalar(value, number) || number < 0 || number > 100000000) {
       context_.error(value, "'" + key + "' in " + what_ + " must be a whole number ≥ 0 (got " + describeKind(value) + ")");
       return std::nullopt;
     }
@@ -233,9 +241,9 @@ class MapReader {
       if (blank(key)) missing(key, "true or false");
       return std::nullopt;
     }
-    const YAML::Node& value = this->value(key);
+    const YamlValue& value = this->value(key);
     bool result = false;
-    if (!value.IsScalar() || !YAML::convert<bool>::decode(value, result)) {
+    if (!decodeScalar(value, result)) {
       context_.error(value, "'" + key + "' in " + what_ + " must be true or false (got " + describeKind(value) + ")");
       return std::nullopt;
     }
@@ -257,12 +265,10 @@ class MapReader {
   }
 
  private:
-  // The value of `key`, or an undefined node when the mapping has no such key. Looked up in the
-  // entries read once by the constructor: yaml-cpp's own map_[key] makes a new node for every
-  // lookup, which held on to memory until the document was freed and was a third of the time to
-  // load a 10 000-pipe network.
-  const YAML::Node& value(const std::string& key) const {
-    static const YAML::Node absent(YAML::NodeType::Undefined);
+  // The value of `key`, or an undefined value when the mapping has no such key. Looked up in the
+  // entries read once by the constructor, which hold each key's first entry only.
+  const YamlValue& value(const std::string& key) const {
+    static const YamlValue absent;
     for (const auto& [name, entry] : entries_) {
       if (name == key) return entry;
     }
@@ -270,18 +276,18 @@ class MapReader {
   }
 
   // The key itself, for problems with a value that has no position of its own.
-  YAML::Node keyNode(const std::string& key) const {
-    for (auto it = map_.begin(); it != map_.end(); ++it) {
-      if (it->first.IsScalar() && it->first.Scalar() == key) return it->first;
+  YamlValue keyNode(const std::string& key) const {
+    for (const auto& [name, entry] : map_.entries()) {
+      if (name.IsScalar() && name.Scalar() == key) return name;
     }
     return map_;
   }
 
   ReadContext& context_;
-  YAML::Node map_;
+  YamlValue map_;
   std::string what_;
   std::vector<std::string> known_;
-  std::vector<std::pair<std::string, YAML::Node>> entries_;  // each key's first entry, in file order
+  std::vector<std::pair<std::string, YamlValue>> entries_;  // each key's first entry, in file order
   std::set<std::string> misspelt_;  // known keys suggested for an unknown key
   bool valid_ = true;
 };
@@ -311,7 +317,7 @@ const std::vector<std::string> kManeuverNames = {"none", "instantaneous", "linea
 
 // A list of at least two [time s, value] pairs with increasing times (maneuver openings, reservoir
 // heads). `key` and `what` (its owner) name the list in messages; values are non-negative unless the unit is "m".
-std::vector<std::pair<double, double>> readTimeTable(ReadContext& context, const YAML::Node& list, const std::string& key,
+std::vector<std::pair<double, double>> readTimeTable(ReadContext& context, const YamlValue& list, const std::string& key,
                                                      const std::string& what, const std::string& valueName,
                                                      const std::string& unit) {
   std::vector<std::pair<double, double>> table;
@@ -324,26 +330,27 @@ std::vector<std::pair<double, double>> readTimeTable(ReadContext& context, const
   const Sign valueSign = unit == "m" ? Sign::any : Sign::nonNegative;
   double previousTime = -INFINITY;
   std::string previousTimeText;  // as written, for the message
-  for (const YAML::Node& point : list) {
+  for (const YamlValue& point : list.items()) {
     if (!point.IsSequence() || point.size() != 2) {
       context.error(point, "each point of " + what + " must be a pair " + pair + " (got " + describeKind(point) + ")");
       continue;
     }
-    const auto time = MapReader::numberFrom(context, point[0], "a point time", Sign::nonNegative, "s");
-    const auto value = MapReader::numberFrom(context, point[1], "a point " + valueName, valueSign, unit);
+    const YamlValue& timeEntry = point.items()[0];
+    const auto time = MapReader::numberFrom(context, timeEntry, "a point time", Sign::nonNegative, "s");
+    const auto value = MapReader::numberFrom(context, point.items()[1], "a point " + valueName, valueSign, unit);
     if (!time || !value) continue;
     if (!(*time > previousTime)) {
-      context.error(point[0], "point times of " + what + " must increase (got " + point[0].Scalar() + " s after " +
-                                  previousTimeText + " s)");
+      context.error(timeEntry, "point times of " + what + " must increase (got " + timeEntry.Scalar() + " s after " +
+                                   previousTimeText + " s)");
     }
     previousTime = *time;
-    previousTimeText = point[0].Scalar();
+    previousTimeText = timeEntry.Scalar();
     table.emplace_back(*time, *value);
   }
   return table;
 }
 
-ManeuverDefinition readManeuver(ReadContext& context, const YAML::Node& yaml, const std::string& owner) {
+ManeuverDefinition readManeuver(ReadContext& context, const YamlValue& yaml, const std::string& owner) {
   using Kind = ManeuverDefinition::Kind;
   ManeuverDefinition maneuver;
   maneuver.location = context.at(yaml);
@@ -390,7 +397,7 @@ ManeuverDefinition readManeuver(ReadContext& context, const YAML::Node& yaml, co
       break;
     }
     case Kind::table: {
-      const YAML::Node points = reader.node("points");
+      const YamlValue points = reader.node("points");
       if (!reader.has("points")) {
         reader.missing("points", "a list of [time s, opening -] pairs");
         break;
@@ -403,11 +410,11 @@ ManeuverDefinition readManeuver(ReadContext& context, const YAML::Node& yaml, co
 }
 
 // Whether a node or pipe entry has a usable name for its messages ("pipe 'p'" rather than "a pipe").
-bool hasPlainName(const YAML::Node& yaml) {
+bool hasPlainName(const YamlValue& yaml) {
   return yaml.IsMap() && yaml["name"] && yaml["name"].IsScalar() && !yaml["name"].Scalar().empty();
 }
 
-void readNode(ReadContext& context, const YAML::Node& yaml, NetworkDefinition& network) {
+void readNode(ReadContext& context, const YamlValue& yaml, NetworkDefinition& network) {
   NodeDefinition node;
   node.location = context.at(yaml);
   std::optional<NodeKind> kind;
@@ -495,7 +502,7 @@ std::optional<FrictionDefinition> readFriction(ReadContext& context, MapReader& 
   }
   FrictionDefinition friction;
   friction.location = owner.locationOf("friction");
-  const YAML::Node yaml = owner.node("friction");
+  const YamlValue yaml = owner.node("friction");
   if (!yaml.IsMap()) {
     const std::optional<FrictionModel> model = owner.choice<FrictionModel>("friction", frictionFromName, knownFrictionNames());
     if (!model) return std::nullopt;
@@ -581,7 +588,7 @@ void readMocOptions(ReadContext& context, MapReader& owner, const std::string& o
   }
 }
 
-void readPipe(ReadContext& context, const YAML::Node& yaml, NetworkDefinition& network) {
+void readPipe(ReadContext& context, const YamlValue& yaml, NetworkDefinition& network) {
   PipeDefinition pipe;
   pipe.location = context.at(yaml);
   const std::string label = hasPlainName(yaml) ? "pipe '" + yaml["name"].Scalar() + "'" : "a pipe";
@@ -610,14 +617,14 @@ void readPipe(ReadContext& context, const YAML::Node& yaml, NetworkDefinition& n
   network.pipes.push_back(std::move(pipe));
 }
 
-std::vector<std::pair<std::string, SourceLocation>> readNameList(ReadContext& context, const YAML::Node& yaml,
+std::vector<std::pair<std::string, SourceLocation>> readNameList(ReadContext& context, const YamlValue& yaml,
                                                                   const std::string& what) {
   std::vector<std::pair<std::string, SourceLocation>> names;
   if (!yaml.IsSequence()) {
     context.error(yaml, what + " must be a list of pipe names (got " + describeKind(yaml) + ")");
     return names;
   }
-  for (const YAML::Node& item : yaml) {
+  for (const YamlValue& item : yaml.items()) {
     if (!item.IsScalar()) {
       context.error(item, "each entry of " + what + " must be a pipe name (got " + describeKind(item) + ")");
       continue;
@@ -627,16 +634,16 @@ std::vector<std::pair<std::string, SourceLocation>> readNameList(ReadContext& co
   return names;
 }
 
-void readOutputs(ReadContext& context, const YAML::Node& yaml, OutputDefinition& outputs) {
+void readOutputs(ReadContext& context, const YamlValue& yaml, OutputDefinition& outputs) {
   MapReader reader(context, yaml, "outputs", {"sampling_interval", "probes", "profiles", "envelopes"});
   if (!reader.valid()) return;
   outputs.samplingInterval = reader.number("sampling_interval", false, Sign::positive, "s");
   if (reader.has("probes")) {
-    const YAML::Node probes = reader.node("probes");
+    const YamlValue probes = reader.node("probes");
     if (!probes.IsSequence()) {
       context.error(probes, "'probes' in outputs must be a list of {name, pipe, x} (got " + describeKind(probes) + ")");
     } else {
-      for (const YAML::Node& item : probes) {
+      for (const YamlValue& item : probes.items()) {
         MapReader probeReader(context, item, "a probe", {"name", "pipe", "x"});
         if (!probeReader.valid()) continue;
         ProbeDefinition probe;
@@ -654,7 +661,7 @@ void readOutputs(ReadContext& context, const YAML::Node& yaml, OutputDefinition&
     if (profileReader.valid()) {
       if (profileReader.has("pipes")) {
         // `all`: the full history of every pipe (docs/yaml-reference.md); a list names pipes.
-        const YAML::Node pipes = profileReader.node("pipes");
+        const YamlValue pipes = profileReader.node("pipes");
         if (pipes.IsScalar() && pipes.Scalar() == "all") {
           outputs.profileEveryPipe = true;
         } else if (pipes.IsScalar()) {
@@ -672,7 +679,7 @@ void readOutputs(ReadContext& context, const YAML::Node& yaml, OutputDefinition&
   if (reader.has("envelopes")) outputs.envelopePipes = readNameList(context, reader.node("envelopes"), "outputs.envelopes");
 }
 
-void readDocument(ReadContext& context, const YAML::Node& root, NetworkDefinition& network) {
+void readDocument(ReadContext& context, const YamlValue& root, NetworkDefinition& network) {
   MapReader top(context, root, "the network file",
                 {"name", "description", "fluid", "simulation", "defaults", "nodes", "pipes", "outputs"});
   if (!top.valid()) return;
@@ -747,7 +754,7 @@ void readDocument(ReadContext& context, const YAML::Node& root, NetworkDefinitio
       top.missing(section, std::string("a list of ") + section);
       continue;
     }
-    const YAML::Node list = top.node(section);
+    const YamlValue list = top.node(section);
     if (!list.IsSequence()) {
       context.error(list, std::string("'") + section + "' must be a list (got " + describeKind(list) + ")");
       continue;
@@ -758,7 +765,7 @@ void readDocument(ReadContext& context, const YAML::Node& root, NetworkDefinitio
                               (std::string(section) == "nodes" ? "at least two nodes" : "at least one pipe") + ")");
       continue;
     }
-    for (const YAML::Node& item : list) {
+    for (const YamlValue& item : list.items()) {
       if (std::string(section) == "nodes") {
         readNode(context, item, network);
       } else {
@@ -814,9 +821,9 @@ NetworkDefinition loadNetworkText(const std::string& text, const std::string& so
   NetworkDefinition network;
   network.sourceFile = sourceName;
   network.sourceText = text;
-  YAML::Node root;
+  YamlDocument document;
   try {
-    root = YAML::Load(text);
+    document = YamlDocument::parse(text);
   } catch (const YAML::DeepRecursion& error) {
     // yaml-cpp's guard against runaway nesting says only "bad file".
     context.diagnostics.error({sourceName, error.mark.line + 1, error.mark.column + 1},
@@ -833,18 +840,12 @@ NetworkDefinition loadNetworkText(const std::string& text, const std::string& so
                               std::string("cannot read YAML: ") + error.what() + " (expected a valid YAML document)");
     context.diagnostics.throwIfAny();
   }
+  const YamlValue root = document.root();
   if (!root || root.IsNull()) {
     context.diagnostics.error({sourceName, 1, 1}, "the network file is empty (expected a mapping with nodes and pipes)");
     context.diagnostics.throwIfAny();
   }
-  try {
-    readDocument(context, root, network);
-  } catch (const YAML::Exception& error) {
-    // yaml-cpp throws on some malformed structures (e.g. non-scalar keys); report, do not crash.
-    context.diagnostics.error({sourceName, error.mark.line + 1, error.mark.column + 1},
-                              std::string("unreadable YAML structure: ") + error.msg +
-                                  " (expected mappings of plain keys to values and lists)");
-  }
+  readDocument(context, root, network);
   if (!context.diagnostics.empty()) throwInInputOrder(context.diagnostics);
   validateNetwork(network);
   return network;
