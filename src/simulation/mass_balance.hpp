@@ -25,6 +25,13 @@ class MassBalance {
     pipeInflow_[p] = segment.startFlow() - segment.endFlow();
     if (evaluate) pipeVolume_[p] = storedVolumeOf(p, segment);
   }
+  // The same after a step, with the end flows from the node solves that set them (EndState
+  // 2·p and 2·p + 1: every segment's start flow is −inflow and its end flow inflow, bit for bit,
+  // and pre-smoothing leaves the ends alone), so that the inflow costs no call into the segment.
+  void measurePipeAfterStep(std::size_t p, const EndState* endStates, const PipeSegment& segment, bool evaluate) {
+    pipeInflow_[p] = -endStates[2 * p].inflow - endStates[2 * p + 1].inflow;
+    if (evaluate) pipeVolume_[p] = storedVolumeOf(p, segment);
+  }
   // After every step, once every pipe is measured: sums the pipes in pipe order (so the totals do
   // not depend on which thread measured which pipe), accumulates the inflow and, when `evaluate`,
   // compares the stored volume.

@@ -432,7 +432,7 @@ struct Simulation::Impl {
       for (; window != presmoothing.end() && window->pipe == p; ++window) {
         if (newStep >= window->firstStep && newStep <= window->lastStep) segment.smoothFlow();
       }
-      massBalance->measurePipe(p, segment, evaluate);
+      massBalance->measurePipeAfterStep(p, endStates.data(), segment, evaluate);
       relations[2 * p] = segment.startRelation();
       relations[2 * p + 1] = segment.endRelation();
       recorder->recordPipes(newStep, time, segments, p, p + 1);
