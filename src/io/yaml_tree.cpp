@@ -177,13 +177,15 @@ class YamlBuilder {
 
   // 0: go on; 1: the first document is complete; −1: hand the text to yaml-cpp.
   int take(const yaml_event_t& event) {
+    const bool addsNode = event.type == YAML_SCALAR_EVENT || event.type == YAML_SEQUENCE_START_EVENT ||
+                          event.type == YAML_MAPPING_START_EVENT || event.type == YAML_ALIAS_EVENT;
+    if (addsNode && open_.size() + 1 >= kRefusedDepth) return -1;
     switch (event.type) {
       case YAML_DOCUMENT_END_EVENT:
       case YAML_STREAM_END_EVENT: return 1;  // YAML::Load reads the first document only
       case YAML_SCALAR_EVENT: {
         const auto& scalar = event.data.scalar;
         const char* text = reinterpret_cast<const char*>(scalar.value);
-        if (open_.size() + 1 >= kRefusedDepth) return -1;
         const bool plain = scalar.style == YAML_PLAIN_SCALAR_STYLE && scalar.tag == nullptr;
         const bool null = plain && isNullText(text, scalar.length);
         // A value left out (libyaml's empty scalar, which starts where it ends) has the mark yaml-cpp gives it.
@@ -197,7 +199,6 @@ class YamlBuilder {
       }
       case YAML_SEQUENCE_START_EVENT:
       case YAML_MAPPING_START_EVENT: {
-        if (open_.size() + 1 >= kRefusedDepth) return -1;
         const bool list = event.type == YAML_SEQUENCE_START_EVENT;
         YamlNode& node = document_.add(list ? YamlKind::sequence : YamlKind::map, markOf(event));
         anchor(list ? event.data.sequence_start.anchor : event.data.mapping_start.anchor, node);
@@ -211,7 +212,6 @@ class YamlBuilder {
         open_.pop_back();
         return 0;
       case YAML_ALIAS_EVENT: {
-        if (open_.size() + 1 >= kRefusedDepth) return -1;
         const auto found = anchors_.find(reinterpret_cast<const char*>(event.data.alias.anchor));
         if (found == anchors_.end()) return -1;  // yaml-cpp names the unknown anchor
         attach(*found->second);
