@@ -2,6 +2,7 @@
 #include "friction/friction_factor_table.hpp"
 
 #include "surge/friction.hpp"
+#include "util/instruction_set.hpp"
 #include "util/vector_clones.hpp"
 
 #include <cmath>
@@ -67,6 +68,46 @@ __attribute__((target("avx512f"))) void quasiSteadyImpedanceAvx512(int points, d
   }
   for (; i < points; ++i) F[i] = scale * Table::lookup(values, slopes, std::abs(Q[i]) * reynoldsPerFlow);
 }
+
+// table[i0], …, table[i3] in one vector: two scalar loads into each half.
+__attribute__((target("avx2"), always_inline)) inline __m256d laneLoads(const double* table, long long i0, long long i1,
+                                                                        long long i2, long long i3) {
+  const __m128d low = _mm_loadh_pd(_mm_load_sd(table + i0), table + i1);
+  const __m128d high = _mm_loadh_pd(_mm_load_sd(table + i2), table + i3);
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(low), high, 1);
+}
+
+// The same for processors with AVX2 and no AVX-512, four points at a time. Its gathers are loads:
+// the bucket's four indices moved to general registers and each lane's value and slope loaded alone.
+// On an AMD EPYC of the Zen 3 family that took 0.85 ns per point, AVX2's gather instructions 1.3–1.4 ns
+// and the portable loop 1.4–1.5 ns (docs/performance.md §Kernels). AVX2 has no unsigned 64-bit
+// minimum; the bucket is never negative (the clamped Re is ≥ 1, or a NaN whose bits shifted down stay
+// below 2^19), so the signed comparison clamps it alike.
+__attribute__((target("avx2"))) void quasiSteadyImpedanceAvx2(int points, double scale, double reynoldsPerFlow,
+                                                               const double* __restrict values,
+                                                               const double* __restrict slopes,
+                                                               const double* __restrict Q, double* __restrict F) {
+  using Table = FrictionFactorTable;
+  const __m256d one = _mm256_set1_pd(1.0), perFlow = _mm256_set1_pd(reynoldsPerFlow), scaled = _mm256_set1_pd(scale);
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  const __m256i first = _mm256_set1_epi64x(static_cast<long long>(Table::kFirstBucket));
+  const __m256i last = _mm256_set1_epi64x(static_cast<long long>(Table::kBuckets - 1));
+  int i = 0;
+  for (; i + 4 <= points; i += 4) {
+    const __m256d reynolds = _mm256_mul_pd(_mm256_andnot_pd(sign, _mm256_loadu_pd(Q + i)), perFlow);
+    const __m256d clamped = _mm256_max_pd(one, reynolds);
+    const __m256i unclamped = _mm256_sub_epi64(_mm256_srli_epi64(_mm256_castpd_si256(clamped), Table::kShift), first);
+    const __m256i bucket = _mm256_blendv_epi8(unclamped, last, _mm256_cmpgt_epi64(unclamped, last));
+    const __m256d start = _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_add_epi64(bucket, first), Table::kShift));
+    const __m128i low = _mm256_castsi256_si128(bucket), high = _mm256_extracti128_si256(bucket, 1);
+    const long long i0 = _mm_cvtsi128_si64(low), i1 = _mm_extract_epi64(low, 1);
+    const long long i2 = _mm_cvtsi128_si64(high), i3 = _mm_extract_epi64(high, 1);
+    const __m256d value = laneLoads(values, i0, i1, i2, i3), slope = laneLoads(slopes, i0, i1, i2, i3);
+    const __m256d lambdaRe = _mm256_add_pd(value, _mm256_mul_pd(slope, _mm256_sub_pd(clamped, start)));
+    _mm256_storeu_pd(F + i, _mm256_mul_pd(scaled, lambdaRe));
+  }
+  for (; i < points; ++i) F[i] = scale * Table::lookup(values, slopes, std::abs(Q[i]) * reynoldsPerFlow);
+}
 #if !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
@@ -74,13 +115,21 @@ __attribute__((target("avx512f"))) void quasiSteadyImpedanceAvx512(int points, d
 
 }  // namespace
 
+QuasiSteadyImpedanceLoop quasiSteadyImpedanceLoop(InstructionSet set) {
+#if defined(SURGE_VECTOR_CLONES) && defined(__x86_64__) && defined(__GNUC__)
+  set = widestAvailableUpTo(set);
+  if (set == InstructionSet::avx512) return &quasiSteadyImpedanceAvx512;
+  if (set == InstructionSet::avx2Fma) return &quasiSteadyImpedanceAvx2;
+#else
+  (void)set;
+#endif
+  return &quasiSteadyImpedancePortable;
+}
+
 void quasiSteadyImpedance(int points, double scale, double reynoldsPerFlow, const double* __restrict values,
                           const double* __restrict slopes, const double* __restrict Q, double* __restrict F) {
-#if defined(SURGE_VECTOR_CLONES) && defined(__x86_64__) && defined(__GNUC__)
-  static const bool gathers = __builtin_cpu_supports("avx512f");
-  if (gathers) return quasiSteadyImpedanceAvx512(points, scale, reynoldsPerFlow, values, slopes, Q, F);
-#endif
-  quasiSteadyImpedancePortable(points, scale, reynoldsPerFlow, values, slopes, Q, F);
+  static const QuasiSteadyImpedanceLoop widest = quasiSteadyImpedanceLoop(widestInstructionSet());
+  widest(points, scale, reynoldsPerFlow, values, slopes, Q, F);
 }
 
 }  // namespace surge

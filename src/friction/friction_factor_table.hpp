@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "util/instruction_set.hpp"
+
 namespace surge {
 
 class FrictionFactorTable {
@@ -48,5 +50,11 @@ class FrictionFactorTable {
 // segments. Bit for bit `scale * lookup(values, slopes, |Q| · reynoldsPerFlow)`.
 void quasiSteadyImpedance(int points, double scale, double reynoldsPerFlow, const double* values, const double* slopes,
                           const double* Q, double* F);
+
+// The loop of one instruction set (the widest available no wider than `set`), all of them the same
+// bits: AVX-512 gathers, AVX2 lane loads, the portable loop. quasiSteadyImpedance runs the widest.
+using QuasiSteadyImpedanceLoop = void (*)(int points, double scale, double reynoldsPerFlow, const double* values,
+                                          const double* slopes, const double* Q, double* F);
+QuasiSteadyImpedanceLoop quasiSteadyImpedanceLoop(InstructionSet set);
 
 }  // namespace surge

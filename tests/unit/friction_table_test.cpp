@@ -48,24 +48,39 @@ TEST(FrictionFactorTable, LaminarLimitAndBeyondTheTable) {
 namespace surge {
 namespace {
 
-// The MOC segment's loop over points (AVX-512 gathers where the machine has them, the portable loop
-// elsewhere) gives bit for bit the scalar lookup, over the whole table, below Re = 1, beyond the
-// table, at bucket edges, for reversed flows, zero, and a NaN (passed on, not hidden).
+// The segments' loop over points, in every version this processor has (AVX-512 gathers, AVX2 lane
+// loads, the portable loop), gives bit for bit the scalar lookup, over the whole table, below Re = 1,
+// beyond the table, at bucket edges, for reversed flows, zero, and a NaN (passed on, not hidden). The
+// count leaves a remainder after the vector blocks.
 TEST(FrictionFactorTable, PointLoopMatchesTheScalarLookupBitForBit) {
   const FrictionFactorTable table(1e-4);
   const double reynoldsPerFlow = 6.1e7, scale = 1.7;
   std::vector<double> flows;
   for (double reynolds = 1e-3; reynolds < 1e12; reynolds *= 1.013) flows.push_back(reynolds / reynoldsPerFlow);
   for (int octave = 0; octave < 40; ++octave) flows.push_back(-std::ldexp(1.0, octave) / reynoldsPerFlow);  // bucket edges
-  flows.insert(flows.end(), {0.0, -0.0, 1e-300, -7.17e-5, std::nan("")});
-  std::vector<double> impedance(flows.size());
-  quasiSteadyImpedance(static_cast<int>(flows.size()), scale, reynoldsPerFlow, table.values(), table.slopes(), flows.data(),
-                       impedance.data());
+  flows.insert(flows.end(), {0.0, -0.0, 1e-300, -7.17e-5, std::nan(""), 2e-5, -std::nan(""), 3e-5, 1e300});
+  std::vector<double> expected(flows.size());
   for (std::size_t i = 0; i < flows.size(); ++i) {
-    const double expected = scale * FrictionFactorTable::lookup(table.values(), table.slopes(), std::abs(flows[i]) * reynoldsPerFlow);
-    EXPECT_EQ(std::memcmp(&expected, &impedance[i], sizeof(double)), 0) << "Q = " << flows[i] << ": " << expected << " vs " << impedance[i];
+    expected[i] = scale * FrictionFactorTable::lookup(table.values(), table.slopes(), std::abs(flows[i]) * reynoldsPerFlow);
   }
-  EXPECT_TRUE(std::isnan(impedance.back()));
+  for (InstructionSet set : {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512}) {
+    if (!instructionSetAvailable(set)) continue;
+    SCOPED_TRACE(instructionSetName(set));
+    for (std::size_t count : {flows.size(), flows.size() - 1, flows.size() - 2, flows.size() - 3}) {
+      std::vector<double> impedance(count);
+      quasiSteadyImpedanceLoop(set)(static_cast<int>(count), scale, reynoldsPerFlow, table.values(), table.slopes(),
+                                    flows.data(), impedance.data());
+      for (std::size_t i = 0; i < count; ++i) {
+        EXPECT_EQ(std::memcmp(&expected[i], &impedance[i], sizeof(double)), 0)
+            << "Q = " << flows[i] << ": " << expected[i] << " vs " << impedance[i];
+      }
+    }
+    std::vector<double> all(flows.size());
+    quasiSteadyImpedance(static_cast<int>(flows.size()), scale, reynoldsPerFlow, table.values(), table.slopes(),
+                         flows.data(), all.data());
+    EXPECT_EQ(std::memcmp(expected.data(), all.data(), all.size() * sizeof(double)), 0);
+  }
+  EXPECT_TRUE(std::isnan(expected[expected.size() - 5]));
 }
 
 }  // namespace
