@@ -39,10 +39,28 @@ BENCHMARK(convolutionUpdate)->Name("BM_ConvolutionUpdate10Terms")->Arg(201)->Arg
 
 // The floor of that traffic: the same 10 rows of history, in the same layout, each value loaded, one
 // added and stored back, and nothing else (no flows read, no sum, no loss written). What the update
-// cannot beat without touching its history less than once a step.
-__attribute__((target("avx512f"))) void streamHistory(double* __restrict history, std::size_t values) {
+// cannot beat without touching its history less than once a step. Compiled for AVX-512 and for AVX2,
+// the widest the processor has (an AVX-512-only loop stopped the benchmark program with an illegal
+// instruction on an AMD EPYC of the Zen 3 family).
+template <class Values>
+[[gnu::always_inline]] inline void addToEach(Values* __restrict history, std::size_t values) {
   for (std::size_t i = 0; i < values; ++i) history[i] += 1e-9;
 }
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx512f"))) void streamHistoryAvx512(double* __restrict history, std::size_t values) {
+  addToEach(history, values);
+}
+__attribute__((target("avx2"))) void streamHistoryAvx2(double* __restrict history, std::size_t values) {
+  addToEach(history, values);
+}
+void streamHistory(double* __restrict history, std::size_t values) {
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512) return streamHistoryAvx512(history, values);
+  streamHistoryAvx2(history, values);
+}
+#else
+void streamHistory(double* __restrict history, std::size_t values) { addToEach(history, values); }
+#endif
 void historyStream(benchmark::State& state) {
   const int points = static_cast<int>(state.range(0)), terms = 10;
   const std::size_t values = terms * roundUpToCacheLines(static_cast<std::size_t>(points));

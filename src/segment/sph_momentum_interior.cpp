@@ -1,4 +1,4 @@
-// The SPH momentum interior loop, portable and explicit AVX-512 (segment/sph_momentum_interior.hpp).
+// The SPH momentum interior loop, portable, explicit AVX-512 and explicit AVX2 (segment/sph_momentum_interior.hpp).
 #include "segment/sph_momentum_interior.hpp"
 
 #include <cmath>
@@ -202,27 +202,128 @@ SURGE_AVX512 void momentumInteriorAvx512(const SphMomentumCoefficients& coeffici
 #endif
 #undef SURGE_AVX512
 
+#define SURGE_AVX2 __attribute__((target("avx2")))
+
+// The explicit AVX2 version, for processors without AVX-512: the AVX-512 version's operations on
+// four particles a vector. It has no masked loads; its blocks stop where the block after them would
+// read past the stage's neighbours, and the particles left over go through the portable loop, whose
+// operations are the same (the same bits, tested).
+struct BroadcastCoefficientsAvx2 {
+  __m256d zero, one, sign, w1, w2, linear1, linear2, quadratic1, quadratic2, momentumRate, unsteadyRate,
+      frictionFactor, frictionQuadratic, frictionLinear, a, b;
+};
+
+struct PairFluxesAvx2 {
+  __m256d centre, nearest, next;  // as PairFluxes
+};
+
+template <bool kQuadratic>
+[[gnu::always_inline]] SURGE_AVX2 inline PairFluxesAvx2 pairFluxesAvx2(const BroadcastCoefficientsAvx2& c,
+                                                                        const double* Q, int j) {
+  const __m256d left2 = _mm256_loadu_pd(Q + j - 2), left1 = _mm256_loadu_pd(Q + j - 1);
+  const __m256d centre = _mm256_loadu_pd(Q + j);
+  // vmaxpd(x, 0): x when x > 0, else +0, as sphPositivePart.
+  const __m256d approach1 = _mm256_max_pd(_mm256_sub_pd(left1, centre), c.zero);
+  const __m256d approach2 = _mm256_max_pd(_mm256_sub_pd(left2, centre), c.zero);
+  if constexpr (kQuadratic) {
+    return {centre, _mm256_mul_pd(approach1, _mm256_add_pd(c.linear1, _mm256_mul_pd(c.quadratic1, approach1))),
+            _mm256_mul_pd(approach2, _mm256_add_pd(c.linear2, _mm256_mul_pd(c.quadratic2, approach2)))};
+  }
+  return {centre, _mm256_mul_pd(c.linear1, approach1), _mm256_mul_pd(c.linear2, approach2)};
+}
+
+template <SteadyFrictionKind kFriction, bool kUnsteady, bool kPlain, bool kQuadratic>
+[[gnu::always_inline]] SURGE_AVX2 inline void momentumBlockAvx2(const BroadcastCoefficientsAvx2& c, int i,
+                                                                const PairFluxesAvx2& here,
+                                                                const PairFluxesAvx2& after,
+                                                                const double* __restrict J,
+                                                                const double* __restrict F,
+                                                                const double* __restrict H,
+                                                                const double* __restrict base,
+                                                                double* __restrict out) {
+  const __m256d gradient = _mm256_add_pd(
+      _mm256_mul_pd(c.w1, _mm256_sub_pd(_mm256_loadu_pd(H + i + 1), _mm256_loadu_pd(H + i - 1))),
+      _mm256_mul_pd(c.w2, _mm256_sub_pd(_mm256_loadu_pd(H + i + 2), _mm256_loadu_pd(H + i - 2))));
+  // The pairs (i, i+1) and (i, i+2), shifted in from this block's fluxes and the next one's: lanes
+  // 2, 3 of `here` and 0, 1 of `after`, then one lane on for the nearest pairs.
+  const __m256d middleNearest = _mm256_permute2f128_pd(here.nearest, after.nearest, 0x21);
+  const __m256d outRight1 = _mm256_shuffle_pd(here.nearest, middleNearest, 0b0101);
+  const __m256d outRight2 = _mm256_permute2f128_pd(here.next, after.next, 0x21);
+  __m256d viscous;
+  if constexpr (kQuadratic) {
+    viscous = _mm256_add_pd(_mm256_sub_pd(here.nearest, outRight1), _mm256_sub_pd(here.next, outRight2));
+  } else {
+    viscous = _mm256_sub_pd(_mm256_add_pd(here.nearest, here.next), _mm256_add_pd(outRight1, outRight2));
+  }
+  const __m256d centre = here.centre;
+  __m256d next = _mm256_add_pd(_mm256_sub_pd(centre, _mm256_mul_pd(c.momentumRate, gradient)), viscous);
+  if constexpr (kUnsteady) next = _mm256_sub_pd(next, _mm256_mul_pd(c.unsteadyRate, _mm256_loadu_pd(J + i)));
+  if constexpr (kFriction != SteadyFrictionKind::none) {
+    __m256d impedance;
+    if constexpr (kFriction == SteadyFrictionKind::frozen) {
+      impedance = _mm256_add_pd(_mm256_mul_pd(c.frictionQuadratic, _mm256_andnot_pd(c.sign, centre)), c.frictionLinear);
+    } else {
+      impedance = _mm256_loadu_pd(F + i);
+    }
+    next = _mm256_div_pd(next, _mm256_add_pd(c.one, _mm256_mul_pd(c.frictionFactor, impedance)));
+  }
+  if constexpr (!kPlain) {
+    next = _mm256_add_pd(_mm256_mul_pd(c.a, _mm256_loadu_pd(base + i)), _mm256_mul_pd(c.b, next));
+  }
+  _mm256_storeu_pd(out + i, next);
+}
+
+template <SteadyFrictionKind kFriction, bool kUnsteady, bool kPlain, bool kQuadratic>
+SURGE_AVX2 void momentumInteriorAvx2(const SphMomentumCoefficients& coefficients, int first, int last,
+                                     const double* __restrict J, const double* __restrict F,
+                                     const double* __restrict H, const double* __restrict Q,
+                                     const double* __restrict base, double* __restrict out) {
+  const SphMomentumCoefficients& k = coefficients;
+  const BroadcastCoefficientsAvx2 c{_mm256_setzero_pd(),           _mm256_set1_pd(1.0),
+                                    _mm256_set1_pd(-0.0),          _mm256_set1_pd(k.w1),
+                                    _mm256_set1_pd(k.w2),          _mm256_set1_pd(k.linear1),
+                                    _mm256_set1_pd(k.linear2),     _mm256_set1_pd(k.quadratic1),
+                                    _mm256_set1_pd(k.quadratic2),  _mm256_set1_pd(k.momentumRate),
+                                    _mm256_set1_pd(k.unsteadyRate), _mm256_set1_pd(k.frictionFactor),
+                                    _mm256_set1_pd(k.frictionQuadratic), _mm256_set1_pd(k.frictionLinear),
+                                    _mm256_set1_pd(k.a),           _mm256_set1_pd(k.b)};
+  // The block at i reads flows i − 2..i + 3 and its successor's fluxes i + 2..i + 7, which the
+  // stage may read while i + 7 ≤ last + 2.
+  int i = first;
+  if (i + 5 <= last) {
+    PairFluxesAvx2 here = pairFluxesAvx2<kQuadratic>(c, Q, i);
+    for (; i + 5 <= last; i += 4) {
+      const PairFluxesAvx2 after = pairFluxesAvx2<kQuadratic>(c, Q, i + 4);
+      momentumBlockAvx2<kFriction, kUnsteady, kPlain, kQuadratic>(c, i, here, after, J, F, H, base, out);
+      here = after;
+    }
+  }
+  if (i <= last) momentumInteriorPortable<kFriction, kUnsteady, kPlain, kQuadratic>(coefficients, i, last, J, F, H, Q, base, out);
+}
+#undef SURGE_AVX2
+
 #endif  // SURGE_SPH_EXPLICIT_AVX512
 
 template <SteadyFrictionKind kFriction, bool kUnsteady, bool kPlain, bool kQuadratic>
-SphMomentumInterior version(bool explicitAvx512) {
+SphMomentumInterior version(SphMomentumVersion which) {
 #if SURGE_SPH_EXPLICIT_AVX512
-  if (explicitAvx512) return &momentumInteriorAvx512<kFriction, kUnsteady, kPlain, kQuadratic>;
+  if (which == SphMomentumVersion::explicitAvx512) return &momentumInteriorAvx512<kFriction, kUnsteady, kPlain, kQuadratic>;
+  if (which == SphMomentumVersion::explicitAvx2) return &momentumInteriorAvx2<kFriction, kUnsteady, kPlain, kQuadratic>;
 #else
-  (void)explicitAvx512;
+  (void)which;
 #endif
   return &momentumInteriorPortable<kFriction, kUnsteady, kPlain, kQuadratic>;
 }
 
 template <SteadyFrictionKind kFriction>
-SphMomentumInterior version(bool unsteady, bool plain, bool quadratic, bool explicitAvx512) {
+SphMomentumInterior version(bool unsteady, bool plain, bool quadratic, SphMomentumVersion which) {
   auto pick = [&]<bool kUnsteady>() {
     if (plain) {
-      return quadratic ? version<kFriction, kUnsteady, true, true>(explicitAvx512)
-                       : version<kFriction, kUnsteady, true, false>(explicitAvx512);
+      return quadratic ? version<kFriction, kUnsteady, true, true>(which)
+                       : version<kFriction, kUnsteady, true, false>(which);
     }
-    return quadratic ? version<kFriction, kUnsteady, false, true>(explicitAvx512)
-                     : version<kFriction, kUnsteady, false, false>(explicitAvx512);
+    return quadratic ? version<kFriction, kUnsteady, false, true>(which)
+                     : version<kFriction, kUnsteady, false, false>(which);
   };
   return unsteady ? pick.template operator()<true>() : pick.template operator()<false>();
 }
@@ -230,27 +331,36 @@ SphMomentumInterior version(bool unsteady, bool plain, bool quadratic, bool expl
 }  // namespace
 
 SphMomentumInterior sphMomentumInterior(SteadyFrictionKind friction, bool unsteady, bool plain, bool quadratic,
-                                        bool explicitAvx512) {
+                                        SphMomentumVersion which) {
   switch (friction) {
     case SteadyFrictionKind::frozen:
-      return version<SteadyFrictionKind::frozen>(unsteady, plain, quadratic, explicitAvx512);
+      return version<SteadyFrictionKind::frozen>(unsteady, plain, quadratic, which);
     case SteadyFrictionKind::quasi:
-      return version<SteadyFrictionKind::quasi>(unsteady, plain, quadratic, explicitAvx512);
+      return version<SteadyFrictionKind::quasi>(unsteady, plain, quadratic, which);
     case SteadyFrictionKind::none: break;
   }
-  return version<SteadyFrictionKind::none>(unsteady, plain, quadratic, explicitAvx512);
+  return version<SteadyFrictionKind::none>(unsteady, plain, quadratic, which);
 }
 
-bool sphExplicitAvx512Available() {
+bool sphMomentumVersionAvailable(SphMomentumVersion which) {
+  if (which == SphMomentumVersion::portable) return true;
 #if SURGE_SPH_EXPLICIT_AVX512
-  static const bool available = [] {
-    __builtin_cpu_init();  // also when called during static initialisation
-    return __builtin_cpu_supports("avx512f") != 0;
-  }();
-  return available;
+  __builtin_cpu_init();  // also when called during static initialisation
+  if (which == SphMomentumVersion::explicitAvx512) return __builtin_cpu_supports("avx512f") != 0;
+  return __builtin_cpu_supports("avx2") != 0;
 #else
   return false;
 #endif
+}
+
+SphMomentumVersion widestSphMomentumVersion() {
+  static const SphMomentumVersion widest = [] {
+    for (SphMomentumVersion which : {SphMomentumVersion::explicitAvx512, SphMomentumVersion::explicitAvx2}) {
+      if (sphMomentumVersionAvailable(which)) return which;
+    }
+    return SphMomentumVersion::portable;
+  }();
+  return widest;
 }
 
 }  // namespace surge

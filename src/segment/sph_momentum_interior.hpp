@@ -1,7 +1,7 @@
 // The momentum update of an SPH pipe's interior particles at the default stencil (K = 2), the loop
-// that carries most of an SPH step (docs/sph.md §Momentum, docs/performance.md §Kernels). It has two
+// that carries most of an SPH step (docs/sph.md §Momentum, docs/performance.md §Kernels). It has three
 // versions that compute the same bits: the portable loop, auto-vectorised for AVX-512, AVX2 and
-// baseline x86-64 (SURGE_HOT_LOOP), and an explicit AVX-512 one. GCC compiles the viscosity's
+// baseline x86-64 (SURGE_HOT_LOOP), and explicit AVX-512 and AVX2 ones. GCC compiles the viscosity's
 // max(Q_l − Q_r, 0) in the portable loop as a compare and a masked move, two of the loop's ~30
 // vector instructions per eight particles where one vmaxpd does; the explicit version uses vmaxpd
 // and otherwise the portable loop's operations in its order. The same bits also need the build's
@@ -49,15 +49,19 @@ using SphMomentumInterior = void (*)(const SphMomentumCoefficients& c, int first
                                      const double* F, const double* H, const double* Q, const double* base,
                                      double* out);
 
+// Which loop: the portable one (auto-vectorised, SURGE_HOT_LOOP), or the explicit AVX-512 or AVX2
+// one, which only a processor with that instruction set may run (sphMomentumVersionAvailable).
+enum class SphMomentumVersion { portable, explicitAvx2, explicitAvx512 };
+
 // The version for the stage: steady friction `friction`, unsteady friction or not, plain (a whole
 // step, a = 0 and b = 1: forward and symplectic Euler) or blended (SSP-RK3's later stages),
-// quadratic viscosity (β ≠ 0) or linear. `explicitAvx512` picks the explicit AVX-512 version, which
-// only a processor with AVX-512F may run (sphExplicitAvx512Available()).
+// quadratic viscosity (β ≠ 0) or linear.
 SphMomentumInterior sphMomentumInterior(SteadyFrictionKind friction, bool unsteady, bool plain, bool quadratic,
-                                        bool explicitAvx512);
+                                        SphMomentumVersion which);
 
-// Whether the explicit AVX-512 version is compiled in (x86-64, GCC or Clang) and this processor has
-// AVX-512F. SPH segments then run it.
-bool sphExplicitAvx512Available();
+// Whether `which` is compiled in (the explicit ones on x86-64 with GCC or Clang) and this processor
+// has its instructions; the widest available, which SPH segments run.
+bool sphMomentumVersionAvailable(SphMomentumVersion which);
+SphMomentumVersion widestSphMomentumVersion();
 
 }  // namespace surge

@@ -90,9 +90,9 @@ SphSegment::SphSegment(const SphSegmentParameters& parameters, std::unique_ptr<U
     c.frictionLinear = p.steadyFriction.frozen.linear;
   }
   const bool unsteady = unsteadyFriction_ != nullptr, quadratic = p.settings.beta != 0.0;
-  const bool explicitAvx512 = sphExplicitAvx512Available();
-  plainInterior_ = sphMomentumInterior(p.steadyFriction.kind, unsteady, true, quadratic, explicitAvx512);
-  blendedInterior_ = sphMomentumInterior(p.steadyFriction.kind, unsteady, false, quadratic, explicitAvx512);
+  const SphMomentumVersion version = widestSphMomentumVersion();
+  plainInterior_ = sphMomentumInterior(p.steadyFriction.kind, unsteady, true, quadratic, version);
+  blendedInterior_ = sphMomentumInterior(p.steadyFriction.kind, unsteady, false, quadratic, version);
 }
 
 // Ends (docs/sph.md §Ends): the characteristic arriving at an end particle at the new level starts

@@ -101,8 +101,8 @@ class GuardedArray {
   double* data_ = nullptr;
 };
 
-TEST(SphMomentumInterior, ExplicitAvx512WritesThePortableLoopsBitsForEveryVariantAndLength) {
-  if (!sphExplicitAvx512Available()) GTEST_SKIP() << "this processor has no AVX-512F";
+// Each explicit version (AVX-512, AVX2) against the portable loop.
+void expectPortableBits(SphMomentumVersion version) {
   int variants = 0;
   for (SteadyFrictionKind friction : kFrictions) {
     for (bool unsteady : {false, true}) {
@@ -110,15 +110,15 @@ TEST(SphMomentumInterior, ExplicitAvx512WritesThePortableLoopsBitsForEveryVarian
         for (bool quadratic : {false, true}) {
           ++variants;
           const SphMomentumCoefficients c = coefficients(plain);
-          const SphMomentumInterior portable = sphMomentumInterior(friction, unsteady, plain, quadratic, false);
-          const SphMomentumInterior explicitAvx512 = sphMomentumInterior(friction, unsteady, plain, quadratic, true);
-          ASSERT_NE(portable, explicitAvx512);
+          const SphMomentumInterior portable = sphMomentumInterior(friction, unsteady, plain, quadratic, SphMomentumVersion::portable);
+          const SphMomentumInterior explicitVersion = sphMomentumInterior(friction, unsteady, plain, quadratic, version);
+          ASSERT_NE(portable, explicitVersion);
           // Interiors of 1 to 37 particles (reaches 4…40): every remainder of the blocks, with 0 to 4 blocks.
           for (int reaches = 4; reaches <= 40; ++reaches) {
             StageCase expected = makeCase(reaches, 17u * reaches + static_cast<unsigned>(variants));
             StageCase actual = expected;
             run(portable, c, expected);
-            run(explicitAvx512, c, actual);
+            run(explicitVersion, c, actual);
             const std::string where = "variant " + std::to_string(variants) + ", " + std::to_string(reaches) + " reaches";
             ASSERT_TRUE(sameBits(expected.out, actual.out)) << where;
             // Only particles 2..n−2 are written.
@@ -130,7 +130,7 @@ TEST(SphMomentumInterior, ExplicitAvx512WritesThePortableLoopsBitsForEveryVarian
               const StageCase source = makeCase(reaches, 17u * reaches + static_cast<unsigned>(variants));
               GuardedArray head(source.head, atEnd), flow(source.flow, atEnd), loss(source.loss, atEnd);
               GuardedArray impedance(source.impedance, atEnd), base(source.base, atEnd), out(source.out, atEnd);
-              explicitAvx512(c, 2, reaches - 2, loss.data(), impedance.data(), head.data(), flow.data(), base.data(),
+              explicitVersion(c, 2, reaches - 2, loss.data(), impedance.data(), head.data(), flow.data(), base.data(),
                              out.data());
               ASSERT_TRUE(sameBits(expected.out, out.values())) << where << (atEnd ? ", guarded after" : ", guarded before");
             }
@@ -142,12 +142,22 @@ TEST(SphMomentumInterior, ExplicitAvx512WritesThePortableLoopsBitsForEveryVarian
   EXPECT_EQ(variants, 24);
 }
 
+TEST(SphMomentumInterior, ExplicitAvx512WritesThePortableLoopsBitsForEveryVariantAndLength) {
+  if (!sphMomentumVersionAvailable(SphMomentumVersion::explicitAvx512)) GTEST_SKIP() << "this processor has no AVX-512F";
+  expectPortableBits(SphMomentumVersion::explicitAvx512);
+}
+
+TEST(SphMomentumInterior, ExplicitAvx2WritesThePortableLoopsBitsForEveryVariantAndLength) {
+  if (!sphMomentumVersionAvailable(SphMomentumVersion::explicitAvx2)) GTEST_SKIP() << "this processor has no AVX2";
+  expectPortableBits(SphMomentumVersion::explicitAvx2);
+}
+
 // The variants differ where they should: each term (unsteady loss, friction, blend, quadratic
 // viscosity) changes the result, so a version that ignored one could not pass the test above.
 TEST(SphMomentumInterior, EachVariantsTermChangesTheResult) {
   auto result = [](SteadyFrictionKind friction, bool unsteady, bool plain, bool quadratic) {
     StageCase s = makeCase(30, 5u);
-    run(sphMomentumInterior(friction, unsteady, plain, quadratic, false), coefficients(plain), s);
+    run(sphMomentumInterior(friction, unsteady, plain, quadratic, SphMomentumVersion::portable), coefficients(plain), s);
     return s.out;
   };
   const std::vector<double> none = result(SteadyFrictionKind::none, false, true, false);
