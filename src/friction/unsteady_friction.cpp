@@ -13,10 +13,16 @@
 
 namespace surge {
 
+std::size_t convolutionRowStride(std::size_t points) {
+  const std::size_t lines = roundUpToCacheLines(points) / kDoublesPerCacheLine;
+  return (lines % 2 == 1 ? lines : lines + 1) * kDoublesPerCacheLine;
+}
+
 namespace {
 
 // The update's version for `set` (below).
 ConvolutionFriction::UpdateFunction convolutionUpdateFor(InstructionSet set);
+
 
 }  // namespace
 
@@ -30,7 +36,7 @@ ConvolutionFriction::ConvolutionFriction(const ExponentialSum& weighting, Convol
       terms_(static_cast<int>(weighting.weights.size())),
       points_(points),
       lossPerFlow_(lossPerFlow),
-      stride_(roundUpToCacheLines(static_cast<std::size_t>(points))),
+      stride_(convolutionRowStride(static_cast<std::size_t>(points))),
       state_(static_cast<std::size_t>(terms_) * stride_) {
   for (int k = 0; k < terms_; ++k) {
     const double m = weighting.weights[k], nDt = weighting.exponents[k] * dimensionlessStep;

@@ -35,9 +35,17 @@ class UnsteadyFriction {
 
 // Exponential-sum convolution (Zielke, Vardy–Brown, the seed's two terms): y_k ← a_k y_k + b_k ΔQ per
 // term and grid point, J_u ∝ Σ y_k, kept as z_k = y_k / b_k (z_k ← a_k z_k + ΔQ, Σ y_k = Σ b_k z_k).
-// O(terms) per point per step. Each term's row starts a 64-byte cache line (its stride is the points
-// rounded up to whole lines), so that the update's vector loads and stores never straddle two lines:
+// O(terms) per point per step. Each term's row starts a 64-byte cache line (its stride is
+// convolutionRowStride), so that the update's vector loads and stores never straddle two lines:
 // 8 % faster on the rig's 761 reaches, 12 % with the history in L1 (docs/performance.md §Kernels).
+// Doubles from one term's row of convolution history to the next: the points rounded up to an odd
+// number of 64-byte cache lines. The rows then start at distinct offsets modulo 4 KB (up to 64 terms),
+// so the loads of one term never wait on the stores to another whose addresses only look alike in
+// their low 12 bits (4K aliasing). With whole lines alone, the rig's 762 points took 768 doubles
+// (6 KB) and every other row met: on an AMD EPYC of the Zen 3 family Vardy–Brown's 20 terms went
+// 6.6 → 4.55 ns a node-step with the odd count (docs/performance.md §Kernels).
+std::size_t convolutionRowStride(std::size_t points);
+
 class ConvolutionFriction final : public UnsteadyFriction {
  public:
   // lossPerFlow = Δx · 16 ν / (g d² A): head loss per reach per unit Σ y (y in m³/s). `instructionSet`

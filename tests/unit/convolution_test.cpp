@@ -246,5 +246,25 @@ TEST(Convolution, EveryVersionIsItsWrittenOutUpdateBitForBitAndTheRecursionToRou
   RecordProperty("largest_error_over_bound", std::to_string(largestShareOfBound));
 }
 
+// The history's row stride: whole cache lines, an odd number of them, so that the rows of up to 64
+// terms start at distinct offsets modulo 4 KB (no two rows 4K-alias), padding fewer than 16 doubles.
+TEST(Convolution, HistoryRowsStartOnDistinctOffsetsModulo4KB) {
+  EXPECT_EQ(convolutionRowStride(762), 776u);  // the rig: 96 lines would be even, 97
+  EXPECT_EQ(convolutionRowStride(201), 216u);  // 26 lines → 27
+  EXPECT_EQ(convolutionRowStride(1), 8u);
+  for (std::size_t points = 1; points <= 3000; ++points) {
+    const std::size_t stride = convolutionRowStride(points);
+    ASSERT_GE(stride, points);
+    ASSERT_LT(stride, points + 16);
+    ASSERT_EQ(stride % 8, 0u) << points;
+    std::vector<bool> taken(4096 / 64, false);
+    for (std::size_t row = 0; row < 64; ++row) {
+      const std::size_t line = (row * stride * sizeof(double)) % 4096 / 64;
+      ASSERT_FALSE(taken[line]) << points << " points, row " << row;
+      taken[line] = true;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace surge

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "test_networks.hpp"
+#include "friction/unsteady_friction.hpp"
 #include "util/cache_aligned_array.hpp"
 
 namespace surge {
@@ -126,12 +127,12 @@ TEST(FrictionOnTheRig, EachPipeHoldsOnlyTheStateItsModelNeeds) {
   EXPECT_EQ(runs.at(FrictionModel::quasi_steady).friction.steadyPart, "quasi_steady");
   EXPECT_TRUE(runs.at(FrictionModel::none).friction.unsteadyPart.empty());
   EXPECT_TRUE(runs.at(FrictionModel::quasi_steady).friction.unsteadyPart.empty());
-  // Convolution: one state per term and grid point, nothing more than each term's row padded to whole
-  // 64-byte cache lines (fewer than eight doubles a row; friction/unsteady_friction.hpp).
+  // Convolution: one state per term and grid point, nothing more than each term's row padded to an odd
+  // number of 64-byte cache lines (fewer than sixteen doubles a row; friction/unsteady_friction.hpp).
   for (FrictionModel model : {FrictionModel::zielke, FrictionModel::vardy_brown, FrictionModel::vardy_seed}) {
     const PipeFrictionInfo& info = runs.at(model).friction;
     EXPECT_GT(info.weightingTerms, 0) << frictionName(model);
-    EXPECT_EQ(info.stateDoubles, static_cast<std::size_t>(info.weightingTerms) * roundUpToCacheLines(points))
+    EXPECT_EQ(info.stateDoubles, static_cast<std::size_t>(info.weightingTerms) * convolutionRowStride(points))
         << frictionName(model);
   }
   EXPECT_EQ(runs.at(FrictionModel::zielke).friction.weighting, "surge14");
