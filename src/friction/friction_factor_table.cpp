@@ -14,25 +14,24 @@
 namespace surge {
 
 FrictionFactorTable::FrictionFactorTable(double relativeRoughness) : relativeRoughness_(relativeRoughness) {
-  value_.resize(kBuckets);
-  slope_.resize(kBuckets);
+  pairs_.resize(2 * kBuckets);
   auto edge = [](std::uint64_t bucket) { return std::bit_cast<double>((bucket + kFirstBucket) << kShift); };
   for (std::uint64_t b = 0; b < kBuckets; ++b) {
     const double from = edge(b), to = edge(b + 1);
     const double gFrom = swameeFrictionFactor(from, relativeRoughness) * from;
     const double gTo = swameeFrictionFactor(to, relativeRoughness) * to;
-    value_[b] = gFrom;
-    slope_[b] = (gTo - gFrom) / (to - from);
+    pairs_[2 * b] = gFrom;
+    pairs_[2 * b + 1] = (gTo - gFrom) / (to - from);
   }
 }
 
 namespace {
 
 SURGE_HOT_LOOP void quasiSteadyImpedancePortable(int points, double scale, double reynoldsPerFlow,
-                                                 const double* __restrict values, const double* __restrict slopes,
-                                                 const double* __restrict Q, double* __restrict F) {
+                                                 const double* __restrict pairs, const double* __restrict Q,
+                                                 double* __restrict F) {
   for (int i = 0; i < points; ++i) {
-    F[i] = scale * FrictionFactorTable::lookup(values, slopes, std::abs(Q[i]) * reynoldsPerFlow);
+    F[i] = scale * FrictionFactorTable::lookup(pairs, std::abs(Q[i]) * reynoldsPerFlow);
   }
 }
 
@@ -48,8 +47,7 @@ SURGE_HOT_LOOP void quasiSteadyImpedancePortable(int points, double scale, doubl
 // Xeon (docs/performance.md §Kernels). Each operation is the portable loop's, in its order (the
 // clamp is max(1, Re), which like `Re < 1 ? 1 : Re` passes a NaN on), so the bits are the same.
 __attribute__((target("avx512f"))) void quasiSteadyImpedanceAvx512(int points, double scale, double reynoldsPerFlow,
-                                                                   const double* __restrict values,
-                                                                   const double* __restrict slopes,
+                                                                   const double* __restrict pairs,
                                                                    const double* __restrict Q, double* __restrict F) {
   using Table = FrictionFactorTable;
   const __m512d one = _mm512_set1_pd(1.0), perFlow = _mm512_set1_pd(reynoldsPerFlow), scaled = _mm512_set1_pd(scale);
@@ -61,31 +59,25 @@ __attribute__((target("avx512f"))) void quasiSteadyImpedanceAvx512(int points, d
     const __m512d clamped = _mm512_max_pd(one, reynolds);
     const __m512i bucket = _mm512_min_epu64(_mm512_sub_epi64(_mm512_srli_epi64(_mm512_castpd_si512(clamped), Table::kShift), first), last);
     const __m512d start = _mm512_castsi512_pd(_mm512_slli_epi64(_mm512_add_epi64(bucket, first), Table::kShift));
-    const __m512d value = _mm512_i64gather_pd(bucket, values, 8);
-    const __m512d slope = _mm512_i64gather_pd(bucket, slopes, 8);
+    const __m512i pair = _mm512_add_epi64(bucket, bucket);  // 2b: the bucket's value, then its slope
+    const __m512d value = _mm512_i64gather_pd(pair, pairs, 8);
+    const __m512d slope = _mm512_i64gather_pd(pair, pairs + 1, 8);
     const __m512d lambdaRe = _mm512_add_pd(value, _mm512_mul_pd(slope, _mm512_sub_pd(clamped, start)));
     _mm512_storeu_pd(F + i, _mm512_mul_pd(scaled, lambdaRe));
   }
-  for (; i < points; ++i) F[i] = scale * Table::lookup(values, slopes, std::abs(Q[i]) * reynoldsPerFlow);
-}
-
-// table[i0], …, table[i3] in one vector: two scalar loads into each half.
-__attribute__((target("avx2"), always_inline)) inline __m256d laneLoads(const double* table, long long i0, long long i1,
-                                                                        long long i2, long long i3) {
-  const __m128d low = _mm_loadh_pd(_mm_load_sd(table + i0), table + i1);
-  const __m128d high = _mm_loadh_pd(_mm_load_sd(table + i2), table + i3);
-  return _mm256_insertf128_pd(_mm256_castpd128_pd256(low), high, 1);
+  for (; i < points; ++i) F[i] = scale * Table::lookup(pairs, std::abs(Q[i]) * reynoldsPerFlow);
 }
 
 // The same for processors with AVX2 and no AVX-512, four points at a time. Its gathers are loads:
-// the bucket's four indices moved to general registers and each lane's value and slope loaded alone.
-// On an AMD EPYC of the Zen 3 family that took 0.85 ns per point, AVX2's gather instructions 1.3–1.4 ns
+// the bucket's four indices moved to general registers and each lane's value and slope, side by
+// side in the table, loaded together (16 bytes), two lanes to a register half, then unpacked into
+// the values and the slopes. On an AMD EPYC of the Zen 3 family that took 0.78 ns per point, the
+// value and the slope loaded alone from two arrays 0.88 ns, AVX2's gather instructions 1.3–1.4 ns
 // and the portable loop 1.4–1.5 ns (docs/performance.md §Kernels). AVX2 has no unsigned 64-bit
-// minimum; the bucket is never negative (the clamped Re is ≥ 1, or a NaN whose bits shifted down stay
-// below 2^19), so the signed comparison clamps it alike.
+// minimum; the bucket is never negative (the clamped Re is ≥ 1, or a NaN whose bits shifted down
+// stay below 2^19), so the signed comparison clamps it alike.
 __attribute__((target("avx2"))) void quasiSteadyImpedanceAvx2(int points, double scale, double reynoldsPerFlow,
-                                                               const double* __restrict values,
-                                                               const double* __restrict slopes,
+                                                               const double* __restrict pairs,
                                                                const double* __restrict Q, double* __restrict F) {
   using Table = FrictionFactorTable;
   const __m256d one = _mm256_set1_pd(1.0), perFlow = _mm256_set1_pd(reynoldsPerFlow), scaled = _mm256_set1_pd(scale);
@@ -102,11 +94,14 @@ __attribute__((target("avx2"))) void quasiSteadyImpedanceAvx2(int points, double
     const __m128i low = _mm256_castsi256_si128(bucket), high = _mm256_extracti128_si256(bucket, 1);
     const long long i0 = _mm_cvtsi128_si64(low), i1 = _mm_extract_epi64(low, 1);
     const long long i2 = _mm_cvtsi128_si64(high), i3 = _mm_extract_epi64(high, 1);
-    const __m256d value = laneLoads(values, i0, i1, i2, i3), slope = laneLoads(slopes, i0, i1, i2, i3);
+    // [value, slope] of lanes 0 and 2, and of lanes 1 and 3.
+    const __m256d even = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(pairs + 2 * i0)), _mm_loadu_pd(pairs + 2 * i2), 1);
+    const __m256d odd = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(pairs + 2 * i1)), _mm_loadu_pd(pairs + 2 * i3), 1);
+    const __m256d value = _mm256_unpacklo_pd(even, odd), slope = _mm256_unpackhi_pd(even, odd);
     const __m256d lambdaRe = _mm256_add_pd(value, _mm256_mul_pd(slope, _mm256_sub_pd(clamped, start)));
     _mm256_storeu_pd(F + i, _mm256_mul_pd(scaled, lambdaRe));
   }
-  for (; i < points; ++i) F[i] = scale * Table::lookup(values, slopes, std::abs(Q[i]) * reynoldsPerFlow);
+  for (; i < points; ++i) F[i] = scale * Table::lookup(pairs, std::abs(Q[i]) * reynoldsPerFlow);
 }
 #if !defined(__clang__)
 #pragma GCC diagnostic pop
@@ -126,10 +121,10 @@ QuasiSteadyImpedanceLoop quasiSteadyImpedanceLoop(InstructionSet set) {
   return &quasiSteadyImpedancePortable;
 }
 
-void quasiSteadyImpedance(int points, double scale, double reynoldsPerFlow, const double* __restrict values,
-                          const double* __restrict slopes, const double* __restrict Q, double* __restrict F) {
+void quasiSteadyImpedance(int points, double scale, double reynoldsPerFlow, const double* __restrict pairs,
+                          const double* __restrict Q, double* __restrict F) {
   static const QuasiSteadyImpedanceLoop widest = quasiSteadyImpedanceLoop(widestInstructionSet());
-  widest(points, scale, reynoldsPerFlow, values, slopes, Q, F);
+  widest(points, scale, reynoldsPerFlow, pairs, Q, F);
 }
 
 }  // namespace surge

@@ -81,7 +81,7 @@ void MocInterpolatingSegment::advance(const EndState& start, const EndState& end
     case SteadyFrictionKind::quasi: {
       const QuasiSteadyFriction& quasi = parameters_.steadyFriction.quasi;
       double* F = frictionImpedance_.data();
-      quasiSteadyImpedance(n + 1, quasi.scale, quasi.reynoldsPerFlow, quasi.table->values(), quasi.table->slopes(), Q, F);
+      quasiSteadyImpedance(n + 1, quasi.scale, quasi.reynoldsPerFlow, quasi.table->pairs(), Q, F);
       mocInterpolatedInterior<2>(n, B, courant, 0.0, 0.0, H, Q, F, Hn, Qn);
       break;
     }

@@ -101,7 +101,7 @@ void MocSegment::frictionImpedanceOf(int begin, int end) {
   if (parameters_.steadyFriction.kind != SteadyFrictionKind::quasi) return;
   // Quasi-steady λ costs a table lookup: once per point, not once per characteristic foot.
   const QuasiSteadyFriction& steady = parameters_.steadyFriction.quasi;
-  quasiSteadyImpedance(end - begin, steady.scale, steady.reynoldsPerFlow, steady.table->values(), steady.table->slopes(),
+  quasiSteadyImpedance(end - begin, steady.scale, steady.reynoldsPerFlow, steady.table->pairs(),
                        flow_.data() + begin, frictionImpedance_.data() + begin);
 }
 

@@ -210,7 +210,7 @@ static void continuityInteriorOf(int first, int last, double w1, double w2, doub
 }
 
 void SphSegment::stageImpedancesOf(const QuasiSteadyFriction& steady, const double* Q, int begin, int end) const {
-  quasiSteadyImpedance(end - begin, steady.scale, steady.reynoldsPerFlow, steady.table->values(), steady.table->slopes(),
+  quasiSteadyImpedance(end - begin, steady.scale, steady.reynoldsPerFlow, steady.table->pairs(),
                        Q + begin, stageImpedance_.data() + begin);
 }
 

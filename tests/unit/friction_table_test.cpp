@@ -61,14 +61,14 @@ TEST(FrictionFactorTable, PointLoopMatchesTheScalarLookupBitForBit) {
   flows.insert(flows.end(), {0.0, -0.0, 1e-300, -7.17e-5, std::nan(""), 2e-5, -std::nan(""), 3e-5, 1e300});
   std::vector<double> expected(flows.size());
   for (std::size_t i = 0; i < flows.size(); ++i) {
-    expected[i] = scale * FrictionFactorTable::lookup(table.values(), table.slopes(), std::abs(flows[i]) * reynoldsPerFlow);
+    expected[i] = scale * FrictionFactorTable::lookup(table.pairs(), std::abs(flows[i]) * reynoldsPerFlow);
   }
   for (InstructionSet set : {InstructionSet::baseline, InstructionSet::avx2Fma, InstructionSet::avx512}) {
     if (!instructionSetAvailable(set)) continue;
     SCOPED_TRACE(instructionSetName(set));
     for (std::size_t count : {flows.size(), flows.size() - 1, flows.size() - 2, flows.size() - 3}) {
       std::vector<double> impedance(count);
-      quasiSteadyImpedanceLoop(set)(static_cast<int>(count), scale, reynoldsPerFlow, table.values(), table.slopes(),
+      quasiSteadyImpedanceLoop(set)(static_cast<int>(count), scale, reynoldsPerFlow, table.pairs(),
                                     flows.data(), impedance.data());
       for (std::size_t i = 0; i < count; ++i) {
         EXPECT_EQ(std::memcmp(&expected[i], &impedance[i], sizeof(double)), 0)
@@ -76,7 +76,7 @@ TEST(FrictionFactorTable, PointLoopMatchesTheScalarLookupBitForBit) {
       }
     }
     std::vector<double> all(flows.size());
-    quasiSteadyImpedance(static_cast<int>(flows.size()), scale, reynoldsPerFlow, table.values(), table.slopes(),
+    quasiSteadyImpedance(static_cast<int>(flows.size()), scale, reynoldsPerFlow, table.pairs(),
                          flows.data(), all.data());
     EXPECT_EQ(std::memcmp(expected.data(), all.data(), all.size() * sizeof(double)), 0);
   }
