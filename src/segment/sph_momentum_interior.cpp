@@ -5,11 +5,10 @@
 
 #include "util/vector_clones.hpp"
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SURGE_SPH_EXPLICIT_AVX512 1
+// The explicit versions where util/instruction_set.hpp compiles its versions in, so that
+// instructionSetAvailable says which of them this processor may run.
+#if SURGE_INSTRUCTION_SET_VERSIONS
 #include <immintrin.h>
-#else
-#define SURGE_SPH_EXPLICIT_AVX512 0
 #endif
 
 namespace surge {
@@ -58,7 +57,7 @@ SURGE_HOT_LOOP void momentumInteriorPortable(const SphMomentumCoefficients& coef
   }
 }
 
-#if SURGE_SPH_EXPLICIT_AVX512
+#if SURGE_INSTRUCTION_SET_VERSIONS
 
 #define SURGE_AVX512 __attribute__((target("avx512f")))
 
@@ -302,28 +301,28 @@ SURGE_AVX2 void momentumInteriorAvx2(const SphMomentumCoefficients& coefficients
 }
 #undef SURGE_AVX2
 
-#endif  // SURGE_SPH_EXPLICIT_AVX512
+#endif  // SURGE_INSTRUCTION_SET_VERSIONS
 
 template <SteadyFrictionKind kFriction, bool kUnsteady, bool kPlain, bool kQuadratic>
-SphMomentumInterior version(SphMomentumVersion which) {
-#if SURGE_SPH_EXPLICIT_AVX512
-  if (which == SphMomentumVersion::explicitAvx512) return &momentumInteriorAvx512<kFriction, kUnsteady, kPlain, kQuadratic>;
-  if (which == SphMomentumVersion::explicitAvx2) return &momentumInteriorAvx2<kFriction, kUnsteady, kPlain, kQuadratic>;
+SphMomentumInterior version(InstructionSet set) {
+#if SURGE_INSTRUCTION_SET_VERSIONS
+  if (set == InstructionSet::avx512) return &momentumInteriorAvx512<kFriction, kUnsteady, kPlain, kQuadratic>;
+  if (set == InstructionSet::avx2Fma) return &momentumInteriorAvx2<kFriction, kUnsteady, kPlain, kQuadratic>;
 #else
-  (void)which;
+  (void)set;
 #endif
   return &momentumInteriorPortable<kFriction, kUnsteady, kPlain, kQuadratic>;
 }
 
 template <SteadyFrictionKind kFriction>
-SphMomentumInterior version(bool unsteady, bool plain, bool quadratic, SphMomentumVersion which) {
+SphMomentumInterior version(bool unsteady, bool plain, bool quadratic, InstructionSet set) {
   auto pick = [&]<bool kUnsteady>() {
     if (plain) {
-      return quadratic ? version<kFriction, kUnsteady, true, true>(which)
-                       : version<kFriction, kUnsteady, true, false>(which);
+      return quadratic ? version<kFriction, kUnsteady, true, true>(set)
+                       : version<kFriction, kUnsteady, true, false>(set);
     }
-    return quadratic ? version<kFriction, kUnsteady, false, true>(which)
-                     : version<kFriction, kUnsteady, false, false>(which);
+    return quadratic ? version<kFriction, kUnsteady, false, true>(set)
+                     : version<kFriction, kUnsteady, false, false>(set);
   };
   return unsteady ? pick.template operator()<true>() : pick.template operator()<false>();
 }
@@ -331,36 +330,15 @@ SphMomentumInterior version(bool unsteady, bool plain, bool quadratic, SphMoment
 }  // namespace
 
 SphMomentumInterior sphMomentumInterior(SteadyFrictionKind friction, bool unsteady, bool plain, bool quadratic,
-                                        SphMomentumVersion which) {
+                                        InstructionSet set) {
   switch (friction) {
     case SteadyFrictionKind::frozen:
-      return version<SteadyFrictionKind::frozen>(unsteady, plain, quadratic, which);
+      return version<SteadyFrictionKind::frozen>(unsteady, plain, quadratic, set);
     case SteadyFrictionKind::quasi:
-      return version<SteadyFrictionKind::quasi>(unsteady, plain, quadratic, which);
+      return version<SteadyFrictionKind::quasi>(unsteady, plain, quadratic, set);
     case SteadyFrictionKind::none: break;
   }
-  return version<SteadyFrictionKind::none>(unsteady, plain, quadratic, which);
-}
-
-bool sphMomentumVersionAvailable(SphMomentumVersion which) {
-  if (which == SphMomentumVersion::portable) return true;
-#if SURGE_SPH_EXPLICIT_AVX512
-  __builtin_cpu_init();  // also when called during static initialisation
-  if (which == SphMomentumVersion::explicitAvx512) return __builtin_cpu_supports("avx512f") != 0;
-  return __builtin_cpu_supports("avx2") != 0;
-#else
-  return false;
-#endif
-}
-
-SphMomentumVersion widestSphMomentumVersion() {
-  static const SphMomentumVersion widest = [] {
-    for (SphMomentumVersion which : {SphMomentumVersion::explicitAvx512, SphMomentumVersion::explicitAvx2}) {
-      if (sphMomentumVersionAvailable(which)) return which;
-    }
-    return SphMomentumVersion::portable;
-  }();
-  return widest;
+  return version<SteadyFrictionKind::none>(unsteady, plain, quadratic, set);
 }
 
 }  // namespace surge

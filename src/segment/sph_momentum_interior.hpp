@@ -10,6 +10,7 @@
 #pragma once
 
 #include "friction/steady_friction.hpp"
+#include "util/instruction_set.hpp"
 
 namespace surge {
 
@@ -49,19 +50,13 @@ using SphMomentumInterior = void (*)(const SphMomentumCoefficients& c, int first
                                      const double* F, const double* H, const double* Q, const double* base,
                                      double* out);
 
-// Which loop: the portable one (auto-vectorised, SURGE_HOT_LOOP), or the explicit AVX-512 or AVX2
-// one, which only a processor with that instruction set may run (sphMomentumVersionAvailable).
-enum class SphMomentumVersion { portable, explicitAvx2, explicitAvx512 };
-
 // The version for the stage: steady friction `friction`, unsteady friction or not, plain (a whole
 // step, a = 0 and b = 1: forward and symplectic Euler) or blended (SSP-RK3's later stages),
-// quadratic viscosity (β ≠ 0) or linear.
+// quadratic viscosity (β ≠ 0) or linear; `set` picks the loop: baseline the portable one
+// (auto-vectorised, SURGE_HOT_LOOP), avx2Fma or avx512 the explicit AVX2 or AVX-512 one, which only a
+// processor with that instruction set may run (instructionSetAvailable). SPH segments run the
+// widest (widestInstructionSet).
 SphMomentumInterior sphMomentumInterior(SteadyFrictionKind friction, bool unsteady, bool plain, bool quadratic,
-                                        SphMomentumVersion which);
-
-// Whether `which` is compiled in (the explicit ones on x86-64 with GCC or Clang) and this processor
-// has its instructions; the widest available, which SPH segments run.
-bool sphMomentumVersionAvailable(SphMomentumVersion which);
-SphMomentumVersion widestSphMomentumVersion();
+                                        InstructionSet set);
 
 }  // namespace surge

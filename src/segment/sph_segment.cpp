@@ -90,9 +90,9 @@ SphSegment::SphSegment(const SphSegmentParameters& parameters, std::unique_ptr<U
     c.frictionLinear = p.steadyFriction.frozen.linear;
   }
   const bool unsteady = unsteadyFriction_ != nullptr, quadratic = p.settings.beta != 0.0;
-  const SphMomentumVersion version = widestSphMomentumVersion();
-  plainInterior_ = sphMomentumInterior(p.steadyFriction.kind, unsteady, true, quadratic, version);
-  blendedInterior_ = sphMomentumInterior(p.steadyFriction.kind, unsteady, false, quadratic, version);
+  const InstructionSet set = widestInstructionSet();
+  plainInterior_ = sphMomentumInterior(p.steadyFriction.kind, unsteady, true, quadratic, set);
+  blendedInterior_ = sphMomentumInterior(p.steadyFriction.kind, unsteady, false, quadratic, set);
 }
 
 // Ends (docs/sph.md §Ends): the characteristic arriving at an end particle at the new level starts

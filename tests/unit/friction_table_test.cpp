@@ -75,11 +75,11 @@ TEST(FrictionFactorTable, PointLoopMatchesTheScalarLookupBitForBit) {
             << "Q = " << flows[i] << ": " << expected[i] << " vs " << impedance[i];
       }
     }
-    std::vector<double> all(flows.size());
-    quasiSteadyImpedance(static_cast<int>(flows.size()), scale, reynoldsPerFlow, table.pairs(),
-                         flows.data(), all.data());
-    EXPECT_EQ(std::memcmp(expected.data(), all.data(), all.size() * sizeof(double)), 0);
   }
+  // And the loop the segments call, the widest of them.
+  std::vector<double> all(flows.size());
+  quasiSteadyImpedance(static_cast<int>(flows.size()), scale, reynoldsPerFlow, table.pairs(), flows.data(), all.data());
+  EXPECT_EQ(std::memcmp(expected.data(), all.data(), all.size() * sizeof(double)), 0);
   EXPECT_TRUE(std::isnan(expected[expected.size() - 5]));
 }
 

@@ -102,7 +102,7 @@ class GuardedArray {
 };
 
 // Each explicit version (AVX-512, AVX2) against the portable loop.
-void expectPortableBits(SphMomentumVersion version) {
+void expectPortableBits(InstructionSet version) {
   int variants = 0;
   for (SteadyFrictionKind friction : kFrictions) {
     for (bool unsteady : {false, true}) {
@@ -110,7 +110,7 @@ void expectPortableBits(SphMomentumVersion version) {
         for (bool quadratic : {false, true}) {
           ++variants;
           const SphMomentumCoefficients c = coefficients(plain);
-          const SphMomentumInterior portable = sphMomentumInterior(friction, unsteady, plain, quadratic, SphMomentumVersion::portable);
+          const SphMomentumInterior portable = sphMomentumInterior(friction, unsteady, plain, quadratic, InstructionSet::baseline);
           const SphMomentumInterior explicitVersion = sphMomentumInterior(friction, unsteady, plain, quadratic, version);
           ASSERT_NE(portable, explicitVersion);
           // Interiors of 1 to 37 particles (reaches 4…40): every remainder of the blocks, with 0 to 4 blocks.
@@ -143,13 +143,13 @@ void expectPortableBits(SphMomentumVersion version) {
 }
 
 TEST(SphMomentumInterior, ExplicitAvx512WritesThePortableLoopsBitsForEveryVariantAndLength) {
-  if (!sphMomentumVersionAvailable(SphMomentumVersion::explicitAvx512)) GTEST_SKIP() << "this processor has no AVX-512F";
-  expectPortableBits(SphMomentumVersion::explicitAvx512);
+  if (!instructionSetAvailable(InstructionSet::avx512)) GTEST_SKIP() << "this processor has no AVX-512F";
+  expectPortableBits(InstructionSet::avx512);
 }
 
 TEST(SphMomentumInterior, ExplicitAvx2WritesThePortableLoopsBitsForEveryVariantAndLength) {
-  if (!sphMomentumVersionAvailable(SphMomentumVersion::explicitAvx2)) GTEST_SKIP() << "this processor has no AVX2";
-  expectPortableBits(SphMomentumVersion::explicitAvx2);
+  if (!instructionSetAvailable(InstructionSet::avx2Fma)) GTEST_SKIP() << "this processor has no AVX2";
+  expectPortableBits(InstructionSet::avx2Fma);
 }
 
 // The variants differ where they should: each term (unsteady loss, friction, blend, quadratic
@@ -157,7 +157,7 @@ TEST(SphMomentumInterior, ExplicitAvx2WritesThePortableLoopsBitsForEveryVariantA
 TEST(SphMomentumInterior, EachVariantsTermChangesTheResult) {
   auto result = [](SteadyFrictionKind friction, bool unsteady, bool plain, bool quadratic) {
     StageCase s = makeCase(30, 5u);
-    run(sphMomentumInterior(friction, unsteady, plain, quadratic, SphMomentumVersion::portable), coefficients(plain), s);
+    run(sphMomentumInterior(friction, unsteady, plain, quadratic, InstructionSet::baseline), coefficients(plain), s);
     return s.out;
   };
   const std::vector<double> none = result(SteadyFrictionKind::none, false, true, false);
