@@ -8,6 +8,7 @@
 #include "friction/unsteady_friction.hpp"
 #include "surge/weighting.hpp"
 #include "util/cache_aligned_array.hpp"
+#include "util/instruction_set.hpp"
 
 namespace surge {
 namespace {
@@ -54,8 +55,7 @@ __attribute__((target("avx2"))) void streamHistoryAvx2(double* __restrict histor
   addToEach(history, values);
 }
 void streamHistory(double* __restrict history, std::size_t values) {
-  static const bool avx512 = __builtin_cpu_supports("avx512f");
-  if (avx512) return streamHistoryAvx512(history, values);
+  if (widestInstructionSet() == InstructionSet::avx512) return streamHistoryAvx512(history, values);
   streamHistoryAvx2(history, values);
 }
 #else
