@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -141,8 +142,8 @@ class Simulation {
   int nodeIndex(const std::string& name) const;  // −1 when absent
   int pipeIndex(const std::string& name) const;
   double nodeHead(int node) const;  // m, current
-  const std::vector<double>& pipeHeads(int pipe) const;  // m, current, along the pipe
-  const std::vector<double>& pipeFlows(int pipe) const;  // m³/s
+  std::span<const double> pipeHeads(int pipe) const;  // m, current, along the pipe (valid until the next step)
+  std::span<const double> pipeFlows(int pipe) const;  // m³/s
   const PipeFrictionInfo& pipeFriction(int pipe) const;
   const MassBalanceReport& massBalance() const;
 

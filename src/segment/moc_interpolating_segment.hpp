@@ -32,8 +32,8 @@ class MocInterpolatingSegment final : public PipeSegment {
   EndRelation endRelation() const override;
   void advance(const EndState& start, const EndState& end) override;
 
-  const std::vector<double>& heads() const override { return head_; }
-  const std::vector<double>& flows() const override { return flow_; }
+  std::span<const double> heads() const override { return head_; }
+  std::span<const double> flows() const override { return flow_; }
   const UnsteadyFriction* unsteadyFriction() const override { return nullptr; }
 
  private:

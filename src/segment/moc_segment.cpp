@@ -4,19 +4,43 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 #include "segment/envelope.hpp"
 
 namespace surge {
 
+std::size_t mocTimeLevelStride(std::size_t points) {
+  constexpr std::size_t kPage = 4096, kNearest = 512;  // bytes
+  // Rows shorter than kNearest cannot meet a neighbour's loads and stores that closely anyway.
+  const std::size_t nearest = std::min(kNearest, points * sizeof(double));
+  auto apart = [&](std::size_t stride) {
+    for (std::size_t rows = 1; rows <= 3; ++rows) {
+      const std::size_t offset = rows * stride * sizeof(double) % kPage;
+      if (std::min(offset, kPage - offset) < nearest) return false;
+    }
+    return true;
+  };
+  std::size_t stride = roundUpToCacheLines(points + kDoublesPerCacheLine - 1);
+  while (!apart(stride)) stride += kDoublesPerCacheLine;
+  return stride;
+}
+
 MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<UnsteadyFriction> unsteadyFriction,
                        double startHead, double endHead, double flow)
-    : parameters_(parameters), unsteadyFriction_(std::move(unsteadyFriction)) {
+    : parameters_(parameters),
+      unsteadyFriction_(std::move(unsteadyFriction)),
+      points_(static_cast<std::size_t>(parameters.reaches) + 1),
+      levels_(4 * mocTimeLevelStride(points_)) {
   const int n = parameters.reaches;
-  head_ = linearHeadProfile(startHead, endHead, n);
-  flow_.assign(n + 1, flow);
-  nextHead_ = head_;
-  nextFlow_ = flow_;
+  const std::size_t stride = mocTimeLevelStride(points_);
+  double* const row = levels_.data() + kDoublesPerCacheLine - 1;  // point 1 on a line
+  head_ = row, flow_ = row + stride, nextHead_ = row + 2 * stride, nextFlow_ = row + 3 * stride;
+  const std::vector<double> heads = linearHeadProfile(startHead, endHead, n);
+  std::copy(heads.begin(), heads.end(), head_);
+  std::copy(heads.begin(), heads.end(), nextHead_);
+  std::fill(flow_, flow_ + points_, flow);
+  std::fill(nextFlow_, nextFlow_ + points_, flow);
   convolution_ = dynamic_cast<ConvolutionFriction*>(unsteadyFriction_.get());
   inStretches_ = parameters.stretches && n - 1 > kStretchPoints &&
                  (convolution_ != nullptr || parameters.steadyFriction.kind == SteadyFrictionKind::quasi);
@@ -51,7 +75,7 @@ void MocSegment::chooseInteriorKernel() {
 
 void MocSegment::settleEnvelope() {
   if (!envelopeOwed_) return;
-  updateEnvelope(parameters_.reaches - 1, head_.data() + 1, highest_ + 1, lowest_ + 1);  // points 1 … n − 1
+  updateEnvelope(parameters_.reaches - 1, head_ + 1, highest_ + 1, lowest_ + 1);  // points 1 … n − 1
   envelopeOwed_ = false;
 }
 
@@ -82,10 +106,9 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
     advanceInStretches(interior, quadratic, linear, F);
   } else {
     frictionImpedanceOf(0, n + 1);
-    interior(n, parameters_.impedance, quadratic, linear, head_.data(), flow_.data(),
-             unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, nextHead_.data(), nextFlow_.data(),
-             highest_, lowest_);
-    if (unsteadyFriction_) unsteadyFriction_->update(nextFlow_.data(), flow_.data());
+    interior(n, parameters_.impedance, quadratic, linear, head_, flow_,
+             unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, nextHead_, nextFlow_, highest_, lowest_);
+    if (unsteadyFriction_) unsteadyFriction_->update(nextFlow_, flow_);
   }
   if (highest_) {
     for (const int i : {0, n}) {
@@ -93,8 +116,8 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
       lowest_[i] = nextHead_[i] < lowest_[i] ? nextHead_[i] : lowest_[i];
     }
   }
-  head_.swap(nextHead_);
-  flow_.swap(nextFlow_);
+  std::swap(head_, nextHead_);
+  std::swap(flow_, nextFlow_);
 }
 
 void MocSegment::frictionImpedanceOf(int begin, int end) {
@@ -102,7 +125,7 @@ void MocSegment::frictionImpedanceOf(int begin, int end) {
   // Quasi-steady λ costs a table lookup: once per point, not once per characteristic foot.
   const QuasiSteadyFriction& steady = parameters_.steadyFriction.quasi;
   quasiSteadyImpedance(end - begin, steady.scale, steady.reynoldsPerFlow, steady.table->pairs(),
-                       flow_.data() + begin, frictionImpedance_.data() + begin);
+                       flow_ + begin, frictionImpedance_.data() + begin);
 }
 
 // Stretch by stretch: the quasi-steady impedances the stretch reads and has not had yet, the kernel
@@ -116,11 +139,11 @@ void MocSegment::frictionImpedanceOf(int begin, int end) {
 // (tests/unit/moc_stretches_test.cpp).
 void MocSegment::advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F) {
   const int n = parameters_.reaches, interiorPoints = n - 1;
-  const double* H = head_.data();
-  const double* Q = flow_.data();
+  const double* H = head_;
+  const double* Q = flow_;
   const double* J = unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr;
-  double* Hn = nextHead_.data();
-  double* Qn = nextFlow_.data();
+  double* Hn = nextHead_;
+  double* Qn = nextFlow_;
   auto stretch = [&](int offset, int count) {
     interior(count + 1, parameters_.impedance, quadratic, linear, H + offset, Q + offset, J ? J + offset : nullptr,
              F ? F + offset : nullptr, Hn + offset, Qn + offset, highest_ ? highest_ + offset : nullptr,

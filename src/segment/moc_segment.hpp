@@ -6,7 +6,9 @@
 //   C+: H_P = (H_A + B Q_A − Δx J_u,A) − (B + F_A) Q_P      C−: H_P = (H_B − B Q_B + Δx J_u,B) + (B + F_B) Q_P
 #pragma once
 
+#include <cstddef>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "friction/steady_friction.hpp"
@@ -14,8 +16,17 @@
 #include "segment/moc_interior_kernel.hpp"
 #include "segment/pipe_segment.hpp"
 #include "surge/end_relation.hpp"
+#include "util/cache_aligned_array.hpp"
 
 namespace surge {
+
+// Doubles from one row of a MOC segment's time levels to the next (heads, flows, new heads, new
+// flows: MocSegment::levels_): the points plus seven rounded up to whole cache lines, then one line
+// more at a time until no two rows are within 512 bytes of each other modulo 4 KB. The kernel's
+// loads of the old level run a block or two ahead of its stores to the new one, and a load whose
+// address matches a recent store's in its low 12 bits waits for it (4K aliasing). With the heap's
+// placement of four std::vectors the rig's pipe ran at 0.45–0.59 ns a node-step by where they fell.
+std::size_t mocTimeLevelStride(std::size_t points);
 
 struct MocSegmentParameters {
   int reaches = 1;
@@ -55,8 +66,8 @@ class MocSegment final : public PipeSegment {
   // Whether the steps go in stretches (inStretches_ below), for the test that compares the two.
   bool stepsInStretches() const { return inStretches_; }
 
-  const std::vector<double>& heads() const override { return head_; }
-  const std::vector<double>& flows() const override { return flow_; }
+  std::span<const double> heads() const override { return {head_, points_}; }
+  std::span<const double> flows() const override { return {flow_, points_}; }
   const UnsteadyFriction* unsteadyFriction() const override { return unsteadyFriction_.get(); }
 
  private:
@@ -72,7 +83,14 @@ class MocSegment final : public PipeSegment {
 
   MocSegmentParameters parameters_;
   std::unique_ptr<UnsteadyFriction> unsteadyFriction_;
-  std::vector<double> head_, flow_, nextHead_, nextFlow_;
+  // The two time levels, four rows of one cache-aligned block mocTimeLevelStride apart, each row's
+  // point 1 (where the kernel's vector stores start) on a cache line; a step swaps the pointers.
+  std::size_t points_;
+  CacheAlignedArray levels_;
+  double* head_;
+  double* flow_;
+  double* nextHead_;
+  double* nextFlow_;
   std::vector<double> frictionImpedance_;  // quasi-steady only: F at each point of the old level
   double* highest_ = nullptr;  // trackEnvelope: the running extremes of the heads, or null
   double* lowest_ = nullptr;

@@ -4,6 +4,7 @@
 // kernel compiled for its friction model.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "friction/unsteady_friction.hpp"
@@ -51,8 +52,8 @@ class PipeSegment {
   // that a later step would not have given them (folding a level twice is folding it once).
   virtual void settleEnvelope() {}
 
-  virtual const std::vector<double>& heads() const = 0;  // m, at the grid points, start to end
-  virtual const std::vector<double>& flows() const = 0;  // m³/s, positive from start to end node
+  virtual std::span<const double> heads() const = 0;  // m, at the grid points, start to end
+  virtual std::span<const double> flows() const = 0;  // m³/s, positive from start to end node
   virtual const UnsteadyFriction* unsteadyFriction() const = 0;
 
   int points() const { return static_cast<int>(heads().size()); }

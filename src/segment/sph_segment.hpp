@@ -69,8 +69,8 @@ class SphSegment final : public PipeSegment {
   // the step, from particle 0.
   int envelopeVectorStart() const override;
 
-  const std::vector<double>& heads() const override { return head_; }
-  const std::vector<double>& flows() const override { return flow_; }
+  std::span<const double> heads() const override { return head_; }
+  std::span<const double> flows() const override { return flow_; }
   const UnsteadyFriction* unsteadyFriction() const override { return unsteadyFriction_.get(); }
   double courant() const { return courant_; }
   // Whether the steps go in stretches (inStretches_ below), for the test that compares the two.

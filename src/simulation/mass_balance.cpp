@@ -35,7 +35,7 @@ MassBalance::MassBalance(std::vector<double> storage, const std::vector<std::uni
 }
 
 double MassBalance::storedVolumeOf(std::size_t p, const PipeSegment& segment) const {
-  const std::vector<double>& heads = segment.heads();
+  const std::span<const double> heads = segment.heads();
   // Trapezoidal rule in x: every point at full weight, the two ends at half.
   return storage_[p] * (sumOfHeads(heads.data(), heads.size()) - 0.5 * (heads.front() + heads.back()));
 }

@@ -350,7 +350,7 @@ void Recorder::recordPipes(long step, double time, const std::vector<std::unique
   for (int k = envelopeStart_[begin]; k < envelopeStart_[end]; ++k) {
     const int envelope = envelopeOfPipe_[k];
     if (envelopeInSegment_[envelope]) continue;
-    const std::vector<double>& heads = segments[r.envelopes[envelope].pipe]->heads();
+    const std::span<const double> heads = segments[r.envelopes[envelope].pipe]->heads();
     double* highest = envelopeBase() + envelopeOffset_[envelope];
     updateEnvelope(static_cast<int>(heads.size()), heads.data(), highest, highest + envelopePadded_[envelope]);
   }
@@ -380,7 +380,7 @@ void Recorder::recordPipeEnds(long step, const EndState* endStates, int begin, i
 
 void Recorder::recordPipeEndsOf(long step, const std::vector<std::unique_ptr<PipeSegment>>& segments, int begin, int end) {
   writePipeEnds(step, begin, end, [&segments](int p, double* ends) {
-    const std::vector<double>& flows = segments[p]->flows();  // one virtual call, not two
+    const std::span<const double> flows = segments[p]->flows();  // one virtual call, not two
     ends[0] = flows.front();
     ends[1] = flows.back();
   });

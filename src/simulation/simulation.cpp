@@ -607,8 +607,8 @@ struct Simulation::Impl {
   }
   // Whether every head and flow of pipe p is finite, and its largest |head|.
   ScanResult scanPipe(std::size_t p) const {
-    const std::vector<double>& flows = segments[p]->flows();
-    const std::vector<double>& heads = segments[p]->heads();
+    const std::span<const double> flows = segments[p]->flows();
+    const std::span<const double> heads = segments[p]->heads();
     const ScanResult flow = scanValues(flows.data(), flows.size());
     const ScanResult head = scanValues(heads.data(), heads.size());
     return {flow.finite && head.finite, head.largest};
@@ -628,7 +628,7 @@ struct Simulation::Impl {
     if (badNode < 0 && step % kPipeScanInterval != 0 && step != plan.steps) return;
     const int pipe = worstPipe();
     if (pipe >= 0) {
-      const std::vector<double>& heads = segments[pipe]->heads();
+      const std::span<const double> heads = segments[pipe]->heads();
       double head = 0.0;
       for (double value : heads) {
         if (!std::isfinite(value) || std::abs(value) > std::abs(head)) head = value;
@@ -706,8 +706,8 @@ int Simulation::pipeIndex(const std::string& name) const {
   return pipe ? static_cast<int>(pipe - impl_->network.pipes.data()) : -1;
 }
 double Simulation::nodeHead(int node) const { return impl_->nodeHead[node]; }
-const std::vector<double>& Simulation::pipeHeads(int pipe) const { return impl_->segments[pipe]->heads(); }
-const std::vector<double>& Simulation::pipeFlows(int pipe) const { return impl_->segments[pipe]->flows(); }
+std::span<const double> Simulation::pipeHeads(int pipe) const { return impl_->segments[pipe]->heads(); }
+std::span<const double> Simulation::pipeFlows(int pipe) const { return impl_->segments[pipe]->flows(); }
 const PipeFrictionInfo& Simulation::pipeFriction(int pipe) const { return impl_->frictionInfo[pipe]; }
 const MassBalanceReport& Simulation::massBalance() const { return impl_->massBalance->report(); }
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "stability_support.hpp"
+#include "copy_of.hpp"
 
 namespace surge {
 namespace {
@@ -117,8 +118,8 @@ TEST(SteadyStateHeld, HundredThousandStepsWithoutDriftOnBothSolvers) {
     ASSERT_GE(simulation.plan().steps, 100000);
     std::vector<std::vector<double>> heads, flows;
     for (std::size_t p = 0; p < simulation.network().pipes.size(); ++p) {
-      heads.push_back(simulation.pipeHeads(static_cast<int>(p)));
-      flows.push_back(simulation.pipeFlows(static_cast<int>(p)));
+      heads.push_back(testing::copyOf(simulation.pipeHeads(static_cast<int>(p))));
+      flows.push_back(testing::copyOf(simulation.pipeFlows(static_cast<int>(p))));
     }
     simulation.run();
     double headDrift = 0.0, flowDrift = 0.0;

@@ -60,8 +60,8 @@ inline double waveEnergy(const Simulation& simulation, int pipe, double referenc
   const PipeDefinition& definition = simulation.network().pipes[pipe];
   const PipeGrid& grid = simulation.plan().pipes[pipe];
   const double g = simulation.network().fluid.gravity, area = pipeArea(definition);
-  const std::vector<double>& H = simulation.pipeHeads(pipe);
-  const std::vector<double>& Q = simulation.pipeFlows(pipe);
+  const std::span<const double> H = simulation.pipeHeads(pipe);
+  const std::span<const double> Q = simulation.pipeFlows(pipe);
   double energy = 0.0;
   for (std::size_t i = 0; i < H.size(); ++i) {
     const double weight = (i == 0 || i + 1 == H.size()) ? 0.5 : 1.0;

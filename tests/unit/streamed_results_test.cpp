@@ -311,7 +311,7 @@ TEST(StreamedResults, ExactNumberOfRowsWhenTheRunIsNotWholeBlocks) {
   EXPECT_EQ(profile.shape, shape);
   EXPECT_EQ(contents.datasets.at("pipes/pipe/profile/time").values.size(), static_cast<std::size_t>(steps + 1));
   // The last profile row is the final state.
-  const std::vector<double>& heads = simulation.pipeHeads(0);
+  const std::span<const double> heads = simulation.pipeHeads(0);
   EXPECT_TRUE(std::equal(heads.begin(), heads.end(), profile.values.end() - static_cast<long>(heads.size())));
   fs::remove_all(directory);
 }

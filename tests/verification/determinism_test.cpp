@@ -14,6 +14,7 @@
 #include "simulation/recorder.hpp"
 #include "surge/results_writer.hpp"
 #include "test_networks.hpp"
+#include "copy_of.hpp"
 
 namespace surge {
 namespace {
@@ -48,8 +49,8 @@ RunResult runOn(NetworkDefinition network, int threads) {
   simulation.run();
   RunResult run{simulation.recording(), {}, {}, simulation.massBalance()};
   for (std::size_t p = 0; p < simulation.network().pipes.size(); ++p) {
-    run.finalHeads.push_back(simulation.pipeHeads(static_cast<int>(p)));
-    run.finalFlows.push_back(simulation.pipeFlows(static_cast<int>(p)));
+    run.finalHeads.push_back(testing::copyOf(simulation.pipeHeads(static_cast<int>(p))));
+    run.finalFlows.push_back(testing::copyOf(simulation.pipeFlows(static_cast<int>(p))));
   }
   return run;
 }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "test_networks.hpp"
+#include "copy_of.hpp"
 
 namespace surge {
 namespace {
@@ -121,7 +122,7 @@ pipes:
   - {name: pipe, from: reservoir, to: valve, length: 100.0, diameter: 0.1, wave_speed: 1000.0, roughness: 1.0e-4)" +
                            (interpolated ? ", moc: {interpolation: space_line}}" : "}");
   Simulation simulation(testing::networkFromText(text));
-  const std::vector<double> initial = simulation.pipeHeads(0);
+  const std::vector<double> initial = testing::copyOf(simulation.pipeHeads(0));
   EXPECT_GT(initial.front() - initial.back(), 1.0) << friction;  // a real friction gradient
   for (int n = 0; n < 5000; ++n) simulation.step();
   double drift = 0.0;

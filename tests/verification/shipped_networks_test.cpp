@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "test_networks.hpp"
+#include "copy_of.hpp"
 
 namespace surge {
 namespace {
@@ -41,11 +42,11 @@ double steadyDrift(NetworkDefinition network, SolverKind solver, long steps) {
   applyOverrides(network, overrides);
   Simulation simulation(std::move(network));
   std::vector<std::vector<double>> initial;
-  for (std::size_t p = 0; p < simulation.network().pipes.size(); ++p) initial.push_back(simulation.pipeHeads(p));
+  for (std::size_t p = 0; p < simulation.network().pipes.size(); ++p) initial.push_back(testing::copyOf(simulation.pipeHeads(p)));
   double drift = 0.0;
   for (long n = 0; n < steps; ++n) simulation.step();
   for (std::size_t p = 0; p < initial.size(); ++p) {
-    const std::vector<double>& heads = simulation.pipeHeads(p);
+    const std::span<const double> heads = simulation.pipeHeads(p);
     for (std::size_t i = 0; i < heads.size(); ++i) drift = std::max(drift, std::abs(heads[i] - initial[p][i]));
   }
   return drift;
@@ -94,7 +95,7 @@ TEST_P(ShippedNetwork, PipeEndHeadsAreTheirNodesHeadsAtEveryStep) {
     for (long n = 0; n <= steps; ++n) {
       if (n > 0) simulation.step();
       for (std::size_t p = 0; p < nodeOfEnd.size(); ++p) {
-        const std::vector<double>& heads = simulation.pipeHeads(static_cast<int>(p));
+        const std::span<const double> heads = simulation.pipeHeads(static_cast<int>(p));
         for (const int side : {0, 1}) {
           const int node = nodeOfEnd[p][side];
           if (node < 0) continue;

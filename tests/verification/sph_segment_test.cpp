@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "segment/sph_segment.hpp"
+#include "copy_of.hpp"
 
 namespace surge {
 namespace {
@@ -240,7 +241,7 @@ TEST(SphSegment, SmoothingKeepsConstantsAndEnds) {
   SphSegment segment = closedPipe(rig, 50, kSeedCourant, SphSettings{});
   stepClosed(segment, rig.reservoirHead);
   const double endFlow = segment.endFlow();
-  const std::vector<double> before = segment.flows();
+  const std::vector<double> before = testing::copyOf(segment.flows());
   segment.smoothFlow();
   EXPECT_EQ(segment.endFlow(), endFlow);
   EXPECT_EQ(segment.startFlow(), before.front());

@@ -8,6 +8,7 @@
 
 #include "surge/friction.hpp"
 #include "test_networks.hpp"
+#include "copy_of.hpp"
 
 namespace surge {
 namespace {
@@ -38,7 +39,7 @@ TEST(SteadyState, HeadLossEqualsDarcyWeisbachWithSwamee) {
   EXPECT_NEAR(loss, expectedLoss, 1e-12);
   EXPECT_NEAR(steady.pipeFlow[0], q, 1e-18);
   // Along the pipe the discrete steady profile is linear: every reach loses the same head.
-  const std::vector<double>& heads = simulation.pipeHeads(0);
+  const std::span<const double> heads = simulation.pipeHeads(0);
   const double perReach = expectedLoss / (heads.size() - 1);
   for (std::size_t i = 1; i < heads.size(); ++i) ASSERT_NEAR(heads[i - 1] - heads[i], perReach, 1e-12) << i;
 }
@@ -62,12 +63,12 @@ TEST(SteadyState, SwameeAgreesWithColebrook) {
 
 TEST(SteadyState, ValveLeftOpenHoldsForTenThousandSteps) {
   Simulation simulation(referenceWithoutManeuver());
-  const std::vector<double> initialHeads = simulation.pipeHeads(0);
-  const std::vector<double> initialFlows = simulation.pipeFlows(0);
+  const std::vector<double> initialHeads = testing::copyOf(simulation.pipeHeads(0));
+  const std::vector<double> initialFlows = testing::copyOf(simulation.pipeFlows(0));
   for (int n = 0; n < 10000; ++n) simulation.step();
   // The discrete steady state is an exact fixed point of the scheme; only round-off may move it.
-  const std::vector<double>& heads = simulation.pipeHeads(0);
-  const std::vector<double>& flows = simulation.pipeFlows(0);
+  const std::span<const double> heads = simulation.pipeHeads(0);
+  const std::span<const double> flows = simulation.pipeFlows(0);
   for (std::size_t i = 0; i < heads.size(); ++i) {
     ASSERT_NEAR(heads[i], initialHeads[i], 1e-9) << "point " << i;
     ASSERT_NEAR(flows[i], initialFlows[i], 1e-15) << "point " << i;
