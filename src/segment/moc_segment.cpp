@@ -11,9 +11,14 @@
 namespace surge {
 
 std::size_t mocTimeLevelStride(std::size_t points) {
+  // Short rows side by side, two doubles apart at most (as std::vector's 16-byte grid had them): a
+  // large network's pipes of 10–20 reaches stream their state from beyond L2 every step, and rows
+  // padded to whole lines plus the aligning shift made the 10 226-pipe grid's stepping 15–25 %
+  // slower (docs/performance.md §A third machine). Three such rows span less than 4 KB, and a row
+  // is its own length from the next, so they cannot meet modulo 4 KB either.
+  if (points < kPackedRowsBelowPoints) return (points + 1) / 2 * 2;
   constexpr std::size_t kPage = 4096, kNearest = 512;  // bytes
-  // Rows shorter than kNearest cannot meet a neighbour's loads and stores that closely anyway.
-  const std::size_t nearest = std::min(kNearest, points * sizeof(double));
+  const std::size_t nearest = kNearest;
   auto apart = [&](std::size_t stride) {
     for (std::size_t rows = 1; rows <= 3; ++rows) {
       const std::size_t offset = rows * stride * sizeof(double) % kPage;
@@ -34,11 +39,11 @@ MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<U
       levels_(4 * mocTimeLevelStride(points_)) {
   const int n = parameters.reaches;
   const std::size_t stride = mocTimeLevelStride(points_);
-  double* const row = levels_.data() + kDoublesPerCacheLine - 1;  // point 1 on a line
+  // Point 1 on a line in long rows (whole lines apart); short ones start at the block's start.
+  double* const row = levels_.data() + (points_ < kPackedRowsBelowPoints ? 0 : kDoublesPerCacheLine - 1);
   head_ = row, flow_ = row + stride, nextHead_ = row + 2 * stride, nextFlow_ = row + 3 * stride;
-  const std::vector<double> heads = linearHeadProfile(startHead, endHead, n);
-  std::copy(heads.begin(), heads.end(), head_);
-  std::copy(heads.begin(), heads.end(), nextHead_);
+  linearHeadProfile(startHead, endHead, n, head_);
+  std::copy(head_, head_ + points_, nextHead_);
   std::fill(flow_, flow_ + points_, flow);
   std::fill(nextFlow_, nextFlow_ + points_, flow);
   convolution_ = dynamic_cast<ConvolutionFriction*>(unsteadyFriction_.get());

@@ -21,12 +21,15 @@
 namespace surge {
 
 // Doubles from one row of a MOC segment's time levels to the next (heads, flows, new heads, new
-// flows: MocSegment::levels_): the points plus seven rounded up to whole cache lines, then one line
-// more at a time until no two rows are within 512 bytes of each other modulo 4 KB. The kernel's
+// flows: MocSegment::levels_). From kPackedRowsBelowPoints points on: the points plus seven rounded
+// up to whole cache lines (each row's point 1 then starts a line), then one line more at a time
+// until no two rows are within 512 bytes of each other modulo 4 KB; shorter rows are packed, the
+// points rounded up to an even count (moc_segment.cpp says why). The kernel's
 // loads of the old level run a block or two ahead of its stores to the new one, and a load whose
 // address matches a recent store's in its low 12 bits waits for it (4K aliasing). With the heap's
 // placement of four std::vectors the rig's pipe ran at 0.45–0.59 ns a node-step by where they fell.
 std::size_t mocTimeLevelStride(std::size_t points);
+inline constexpr std::size_t kPackedRowsBelowPoints = 128;
 
 struct MocSegmentParameters {
   int reaches = 1;

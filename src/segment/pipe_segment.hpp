@@ -17,10 +17,13 @@ namespace surge {
 // linear field is exact), so a network left alone does not drift. The ends are the nodes' heads
 // exactly (startHead + (endHead − startHead)·n/n may differ from endHead in its last bit), as at
 // every later step: the recorder stores each pipe end's head as its node's (recorder.hpp).
-inline std::vector<double> linearHeadProfile(double startHead, double endHead, int reaches) {
-  std::vector<double> heads(reaches + 1);
+inline void linearHeadProfile(double startHead, double endHead, int reaches, double* heads) {
   for (int i = 0; i < reaches; ++i) heads[i] = startHead + (endHead - startHead) * i / reaches;
   heads[reaches] = endHead;
+}
+inline std::vector<double> linearHeadProfile(double startHead, double endHead, int reaches) {
+  std::vector<double> heads(reaches + 1);
+  linearHeadProfile(startHead, endHead, reaches, heads.data());
   return heads;
 }
 

@@ -1,7 +1,8 @@
 // A MOC segment keeps its two time levels (heads, flows, new heads, new flows) as four rows of one
-// cache-aligned block, mocTimeLevelStride apart: each row's point 1, where the interior kernel's
-// vector stores start, on a cache line, and no two rows close modulo 4 KB, where the kernel's loads
-// of one level would wait on its stores to the other (4K aliasing, docs/performance.md §Kernels).
+// cache-aligned block, mocTimeLevelStride apart: in a long pipe each row's point 1, where the
+// interior kernel's vector stores start, on a cache line, and no two rows close modulo 4 KB, where
+// the kernel's loads of one level would wait on its stores to the other (4K aliasing); a short
+// pipe's rows packed (docs/performance.md §A third machine).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,17 +26,37 @@ TEST(MocTimeLevels, RowsAreWholeLinesApartAndNeverWithin512BytesModulo4KB) {
   // The rig's 762 points: 97 lines (776 doubles) put rows two apart 128 bytes from each other
   // modulo 4 KB, and 98 and 99 lines 256 and 384 bytes; 100 lines is the first at 512.
   EXPECT_EQ(mocTimeLevelStride(762), 800u);
-  EXPECT_EQ(mocTimeLevelStride(16), 24u);  // short rows cannot come close: whole lines only
+  // Short rows are packed, an even number of doubles apart (a large network's 10–20-reach pipes).
+  EXPECT_EQ(mocTimeLevelStride(16), 16u);
+  EXPECT_EQ(mocTimeLevelStride(21), 22u);
+  EXPECT_EQ(mocTimeLevelStride(kPackedRowsBelowPoints - 1), kPackedRowsBelowPoints);
   for (std::size_t points = 2; points <= 20000; ++points) {
     const std::size_t stride = mocTimeLevelStride(points);
-    ASSERT_EQ(stride % kDoublesPerCacheLine, 0u) << points;
-    ASSERT_GE(stride, points + kDoublesPerCacheLine - 1) << points;  // room for the shift that aligns point 1
-    ASSERT_LE(stride, roundUpToCacheLines(points + kDoublesPerCacheLine - 1) + 16 * kDoublesPerCacheLine) << points;
+    if (points < kPackedRowsBelowPoints) {
+      ASSERT_EQ(stride % 2, 0u) << points;
+      ASSERT_GE(stride, points) << points;
+      ASSERT_LE(stride, points + 1) << points;
+    } else {
+      ASSERT_EQ(stride % kDoublesPerCacheLine, 0u) << points;
+      ASSERT_GE(stride, points + kDoublesPerCacheLine - 1) << points;  // room for the shift that aligns point 1
+      ASSERT_LE(stride, roundUpToCacheLines(points + kDoublesPerCacheLine - 1) + 16 * kDoublesPerCacheLine) << points;
+    }
     const std::size_t nearest = std::min<std::size_t>(512, points * sizeof(double));
     for (std::size_t rows = 1; rows <= 3; ++rows) {
       ASSERT_GE(nearnessModuloPage(stride, rows), nearest) << points << " points, rows " << rows << " apart";
     }
   }
+}
+
+TEST(MocTimeLevels, ShortRowsArePackedOneAfterTheOther) {
+  MocSegmentParameters parameters;
+  parameters.reaches = 15;
+  parameters.impedance = 4.0e6;
+  MocSegment segment(parameters, nullptr, 46.0, 45.0, 1.0e-4);
+  EXPECT_EQ(segment.flows().data() - segment.heads().data(), 16);
+  segment.advance({46.0, -1.0e-4}, {45.0, 1.0e-4});
+  EXPECT_EQ(segment.flows().data() - segment.heads().data(), 16);
+  EXPECT_EQ(segment.heads().size(), 16u);
 }
 
 bool startsALine(const double* value) { return reinterpret_cast<std::uintptr_t>(value) % kCacheLineBytes == 0; }
