@@ -14,15 +14,14 @@ std::size_t mocTimeLevelStride(std::size_t points) {
   // Short rows side by side, two doubles apart at most (as std::vector's 16-byte grid had them): a
   // large network's pipes of 10–20 reaches stream their state from beyond L2 every step, and rows
   // padded to whole lines plus the aligning shift made the 10 226-pipe grid's stepping 15–25 %
-  // slower (docs/performance.md §A third machine). Three such rows span less than 4 KB, and a row
+  // slower (docs/performance.md §A third machine). Four such rows span less than 4 KB, and a row
   // is its own length from the next, so they cannot meet modulo 4 KB either.
   if (points < kPackedRowsBelowPoints) return (points + 1) / 2 * 2;
   constexpr std::size_t kPage = 4096, kNearest = 512;  // bytes
-  const std::size_t nearest = kNearest;
-  auto apart = [&](std::size_t stride) {
+  auto apart = [](std::size_t stride) {
     for (std::size_t rows = 1; rows <= 3; ++rows) {
       const std::size_t offset = rows * stride * sizeof(double) % kPage;
-      if (std::min(offset, kPage - offset) < nearest) return false;
+      if (std::min(offset, kPage - offset) < kNearest) return false;
     }
     return true;
   };

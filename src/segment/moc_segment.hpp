@@ -26,8 +26,9 @@ namespace surge {
 // until no two rows are within 512 bytes of each other modulo 4 KB; shorter rows are packed, the
 // points rounded up to an even count (moc_segment.cpp says why). The kernel's
 // loads of the old level run a block or two ahead of its stores to the new one, and a load whose
-// address matches a recent store's in its low 12 bits waits for it (4K aliasing). With the heap's
-// placement of four std::vectors the rig's pipe ran at 0.45–0.59 ns a node-step by where they fell.
+// address matches a recent store's in its low 12 bits waits for it (4K aliasing). As four
+// std::vectors wherever the heap put them, a pipe of 509 reaches took 0.58 ns a node-step with
+// steady friction, against 0.45 at 761 (docs/performance.md §A third machine).
 std::size_t mocTimeLevelStride(std::size_t points);
 inline constexpr std::size_t kPackedRowsBelowPoints = 128;
 
