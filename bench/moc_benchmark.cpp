@@ -98,7 +98,7 @@ BENCHMARK(mocInteriorEnvelope)->Name("BM_MocInteriorEnvelope")->ArgsProduct({{1,
 BENCHMARK(mocInterior)->Name("BM_MocInterior")->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {761, 10000}})->ArgNames({"model", "reaches"});
 // 509 reaches: when the two levels were four std::vectors, each of their heap chunks took 4 096
 // bytes at this length, the rows met modulo 4 KB, and steady friction took 0.58 ns instead of 0.45
-// (4K aliasing; mocTimeLevelStride, docs/performance.md §Kernels).
+// (4K aliasing; mocTimeLevelLayout, docs/performance.md §A third machine).
 BENCHMARK(mocInterior)->Name("BM_MocInterior")->ArgsProduct({{0, 1}, {509}})->ArgNames({"model", "reaches"});
 // Short pipes, as a large network's are (the 10 226-pipe grid at dx = 10 m: 10–20 reaches), with
 // steady and quasi-steady friction: what a step costs a pipe whose interior is one or two blocks of

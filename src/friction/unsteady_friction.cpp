@@ -23,7 +23,6 @@ namespace {
 // The update's version for `set` (below).
 ConvolutionFriction::UpdateFunction convolutionUpdateFor(InstructionSet set);
 
-
 }  // namespace
 
 ConvolutionFriction::ConvolutionFriction(const ExponentialSum& weighting, ConvolutionUpdate form,

@@ -10,13 +10,13 @@
 
 namespace surge {
 
-std::size_t mocTimeLevelStride(std::size_t points) {
+MocTimeLevelLayout mocTimeLevelLayout(std::size_t points) {
   // Short rows side by side, two doubles apart at most (as std::vector's 16-byte grid had them): a
   // large network's pipes of 10–20 reaches stream their state from beyond L2 every step, and rows
   // padded to whole lines plus the aligning shift made the 10 226-pipe grid's stepping 15–25 %
   // slower (docs/performance.md §A third machine). Four such rows span less than 4 KB, and a row
   // is its own length from the next, so they cannot meet modulo 4 KB either.
-  if (points < kPackedRowsBelowPoints) return (points + 1) / 2 * 2;
+  if (points < kPackedRowsBelowPoints) return {(points + 1) / 2 * 2, 0};
   constexpr std::size_t kPage = 4096, kNearest = 512;  // bytes
   auto apart = [](std::size_t stride) {
     for (std::size_t rows = 1; rows <= 3; ++rows) {
@@ -27,7 +27,7 @@ std::size_t mocTimeLevelStride(std::size_t points) {
   };
   std::size_t stride = roundUpToCacheLines(points + kDoublesPerCacheLine - 1);
   while (!apart(stride)) stride += kDoublesPerCacheLine;
-  return stride;
+  return {stride, kDoublesPerCacheLine - 1};  // point 1 on a line
 }
 
 MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<UnsteadyFriction> unsteadyFriction,
@@ -35,11 +35,10 @@ MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<U
     : parameters_(parameters),
       unsteadyFriction_(std::move(unsteadyFriction)),
       points_(static_cast<std::size_t>(parameters.reaches) + 1),
-      levels_(4 * mocTimeLevelStride(points_)) {
+      levels_(4 * mocTimeLevelLayout(points_).stride) {
   const int n = parameters.reaches;
-  const std::size_t stride = mocTimeLevelStride(points_);
-  // Point 1 on a line in long rows (whole lines apart); short ones start at the block's start.
-  double* const row = levels_.data() + (points_ < kPackedRowsBelowPoints ? 0 : kDoublesPerCacheLine - 1);
+  const auto [stride, firstRow] = mocTimeLevelLayout(points_);
+  double* const row = levels_.data() + firstRow;
   head_ = row, flow_ = row + stride, nextHead_ = row + 2 * stride, nextFlow_ = row + 3 * stride;
   linearHeadProfile(startHead, endHead, n, head_);
   std::copy(head_, head_ + points_, nextHead_);

@@ -20,16 +20,21 @@
 
 namespace surge {
 
-// Doubles from one row of a MOC segment's time levels to the next (heads, flows, new heads, new
-// flows: MocSegment::levels_). From kPackedRowsBelowPoints points on: the points plus seven rounded
-// up to whole cache lines (each row's point 1 then starts a line), then one line more at a time
-// until no two rows are within 512 bytes of each other modulo 4 KB; shorter rows are packed, the
-// points rounded up to an even count (moc_segment.cpp says why). The kernel's
+// Where a MOC segment's time levels lie in its block (heads, flows, new heads, new flows:
+// MocSegment::levels_), in doubles: `stride` from one row to the next, `firstRow` from the block's
+// start (a cache line) to row 0. From kPackedRowsBelowPoints points on: the points plus seven rounded
+// up to whole cache lines, row 0 seven doubles in (each row's point 1 then starts a line), and one
+// line more at a time until no two rows are within 512 bytes of each other modulo 4 KB; shorter
+// rows are packed from the block's start, the points rounded up to an even count (moc_segment.cpp
+// says why). The kernel's
 // loads of the old level run a block or two ahead of its stores to the new one, and a load whose
 // address matches a recent store's in its low 12 bits waits for it (4K aliasing). As four
 // std::vectors wherever the heap put them, a pipe of 509 reaches took 0.58 ns a node-step with
 // steady friction, against 0.45 at 761 (docs/performance.md §A third machine).
-std::size_t mocTimeLevelStride(std::size_t points);
+struct MocTimeLevelLayout {
+  std::size_t stride, firstRow;
+};
+MocTimeLevelLayout mocTimeLevelLayout(std::size_t points);
 inline constexpr std::size_t kPackedRowsBelowPoints = 128;
 
 struct MocSegmentParameters {
@@ -87,7 +92,7 @@ class MocSegment final : public PipeSegment {
 
   MocSegmentParameters parameters_;
   std::unique_ptr<UnsteadyFriction> unsteadyFriction_;
-  // The two time levels, four rows of one cache-aligned block mocTimeLevelStride apart, each row's
+  // The two time levels, four rows of one cache-aligned block (mocTimeLevelLayout), each row's
   // point 1 (where the kernel's vector stores start) on a cache line; a step swaps the pointers.
   std::size_t points_;
   CacheAlignedArray levels_;

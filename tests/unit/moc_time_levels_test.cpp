@@ -1,5 +1,5 @@
 // A MOC segment keeps its two time levels (heads, flows, new heads, new flows) as four rows of one
-// cache-aligned block, mocTimeLevelStride apart: in a long pipe each row's point 1, where the
+// cache-aligned block (mocTimeLevelLayout): in a long pipe each row's point 1, where the
 // interior kernel's vector stores start, on a cache line, and no two rows close modulo 4 KB, where
 // the kernel's loads of one level would wait on its stores to the other (4K aliasing); a short
 // pipe's rows packed (docs/performance.md §A third machine).
@@ -25,13 +25,15 @@ std::size_t nearnessModuloPage(std::size_t stride, std::size_t rows) {
 TEST(MocTimeLevels, RowsAreWholeLinesApartAndNeverWithin512BytesModulo4KB) {
   // The rig's 762 points: 97 lines (776 doubles) put rows two apart 128 bytes from each other
   // modulo 4 KB, and 98 and 99 lines 256 and 384 bytes; 100 lines is the first at 512.
-  EXPECT_EQ(mocTimeLevelStride(762), 800u);
+  EXPECT_EQ(mocTimeLevelLayout(762).stride, 800u);
+  EXPECT_EQ(mocTimeLevelLayout(762).firstRow, kDoublesPerCacheLine - 1);  // point 1 on a line
   // Short rows are packed, an even number of doubles apart (a large network's 10–20-reach pipes).
-  EXPECT_EQ(mocTimeLevelStride(16), 16u);
-  EXPECT_EQ(mocTimeLevelStride(21), 22u);
-  EXPECT_EQ(mocTimeLevelStride(kPackedRowsBelowPoints - 1), kPackedRowsBelowPoints);
+  EXPECT_EQ(mocTimeLevelLayout(16).stride, 16u);
+  EXPECT_EQ(mocTimeLevelLayout(16).firstRow, 0u);
+  EXPECT_EQ(mocTimeLevelLayout(21).stride, 22u);
+  EXPECT_EQ(mocTimeLevelLayout(kPackedRowsBelowPoints - 1).stride, kPackedRowsBelowPoints);
   for (std::size_t points = 2; points <= 20000; ++points) {
-    const std::size_t stride = mocTimeLevelStride(points);
+    const std::size_t stride = mocTimeLevelLayout(points).stride;
     if (points < kPackedRowsBelowPoints) {
       ASSERT_EQ(stride % 2, 0u) << points;
       ASSERT_GE(stride, points) << points;
@@ -66,7 +68,7 @@ TEST(MocTimeLevels, PointOneOfEveryLevelStartsACacheLineBeforeAndAfterASwap) {
   parameters.reaches = 761;
   parameters.impedance = 4.0e6;
   MocSegment segment(parameters, nullptr, 46.0, 45.0, 1.0e-4);
-  const std::size_t stride = mocTimeLevelStride(762);
+  const std::size_t stride = mocTimeLevelLayout(762).stride;
   const double* before = segment.heads().data();
   for (int step = 0; step < 2; ++step) {
     ASSERT_EQ(segment.heads().size(), 762u);
