@@ -32,7 +32,7 @@ PipeDefinition seedPipe(int reaches) {
 }
 
 void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const FrictionDefinition& friction,
-                    int reaches, bool stretches = true, bool envelope = false) {
+                    int reaches, bool stretches = true, bool envelope = false, bool inPlace = true) {
   const FluidDefinition fluid;
   const double dx = 0.02, dt = dx / pipe.waveSpeed, flow = 7.17e-5;
   const double area = std::numbers::pi * pipe.diameter * pipe.diameter / 4.0;
@@ -43,6 +43,7 @@ void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const F
   parameters.impedance = pipe.waveSpeed / (fluid.gravity * area);
   parameters.steadyFriction = built.steady;
   parameters.stretches = stretches;
+  parameters.inPlace = inPlace;
   MocSegment segment(parameters, std::move(built.unsteady), 46.14, 46.0, flow);
   // The extremes laid out as the recorder lays out those a segment tracks: each on a cache line
   // plus seven doubles, so that point 1, where the kernel's vector stores start, begins a line.
@@ -94,6 +95,17 @@ void mocInteriorEnvelope(benchmark::State& state) {
   runMocInterior(state, seedPipe(reaches), friction, reaches, true, true);
 }
 BENCHMARK(mocInteriorEnvelope)->Name("BM_MocInteriorEnvelope")->ArgsProduct({{1, 3}, {761}})->ArgNames({"model", "reaches"});
+
+// One time level in place of two (MocSegment::inPlace_, steady friction alone), against two, in one
+// binary: with and without the envelope, at 381 reaches (six arrays of 18 KB with two levels, in L1
+// either way), the rig's 761 (36 KB with two levels, 24 KB with one) and 10 000.
+void mocLevels(benchmark::State& state) {
+  const int reaches = static_cast<int>(state.range(0));
+  FrictionDefinition friction;
+  friction.model = FrictionModel::steady;
+  runMocInterior(state, seedPipe(reaches), friction, reaches, true, state.range(2) != 0, state.range(1) != 0);
+}
+BENCHMARK(mocLevels)->Name("BM_MocLevels")->ArgsProduct({{381, 761, 10000}, {0, 1}, {0, 1}})->ArgNames({"reaches", "in_place", "envelope"});
 
 BENCHMARK(mocInterior)->Name("BM_MocInterior")->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {761, 10000}})->ArgNames({"model", "reaches"});
 // 509 reaches: when the two levels were four std::vectors, each of their heap chunks took 4 096

@@ -57,6 +57,64 @@ template <bool kEnvelope>
 // 1e150 s/m², and a NaN or infinity at one point of a pair reaches its partner: both only in a run
 // that has long since diverged, which the failure check's runaway head bound stops first
 // (simulation.cpp). Without friction D = 2B is a constant and the kernel multiplies by 0.5/B.
+// Points j and k = j + 8 from one division; each head from its C+ characteristic.
+template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFused>
+[[gnu::always_inline]] inline void pairOfPoints(int j, int k, double B, double quadratic, double frozenBase,
+                                                const double* __restrict H, const double* __restrict Q,
+                                                const double* __restrict J, const double* __restrict F,
+                                                double* __restrict Hn, double* __restrict Qn,
+                                                double* __restrict highest, double* __restrict lowest) {
+  const CharacteristicFeet a = characteristicFeet<kFriction, kUnsteady, kFused>(j, B, quadratic, frozenBase, H, Q, J, F);
+  const CharacteristicFeet b = characteristicFeet<kFriction, kUnsteady, kFused>(k, B, quadratic, frozenBase, H, Q, J, F);
+  const double Da = a.plusImpedance + a.minusImpedance;
+  const double Db = b.plusImpedance + b.minusImpedance;
+  const double shared = 1.0 / (Da * Db);
+  const double qa = ((a.plus - a.minus) * Db) * shared;
+  const double qb = ((b.plus - b.minus) * Da) * shared;
+  storePoint<kEnvelope>(j, multiplyAdd<kFused>(-a.plusImpedance, qa, a.plus), qa, H, Hn, Qn, highest, lowest);
+  storePoint<kEnvelope>(k, multiplyAdd<kFused>(-b.plusImpedance, qb, b.plus), qb, H, Hn, Qn, highest, lowest);
+}
+
+// Blocks of 16 points, each point paired with the one 8 further on: eight pairs, one AVX-512 vector
+// or two AVX2 ones. (Pairs half a pipe apart, tried first, made twice the memory streams and were
+// slower than a division per point once the convolution's state had pushed the pipe out of L1.) The
+// pairing depends on n only, never on the instruction set or the direction, so every fused version
+// rounds alike. `ivdep`: inlined into the in-place kernel, whose own pointers are not __restrict,
+// GCC left the eight lanes scalar (the rig's run took 111 ms instead of 40) although this
+// function's are; the lanes are independent in either kernel (no lane reads a value another writes).
+template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFused>
+[[gnu::always_inline]] inline void blockOfPairs(int block, double B, double quadratic, double frozenBase,
+                                                const double* __restrict H, const double* __restrict Q,
+                                                const double* __restrict J, const double* __restrict F,
+                                                double* __restrict Hn, double* __restrict Qn,
+                                                double* __restrict highest, double* __restrict lowest) {
+#pragma GCC ivdep
+  for (int lane = 0; lane < 8; ++lane) {
+    pairOfPoints<kFriction, kUnsteady, kEnvelope, kFused>(block + lane, block + lane + 8, B, quadratic, frozenBase, H, Q,
+                                                          J, F, Hn, Qn, highest, lowest);
+  }
+}
+
+// A point that divides alone: the last interior % 16 (pipes of up to 16 reaches are all these).
+template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFused>
+[[gnu::always_inline]] inline void pointAlone(int i, double B, double quadratic, double frozenBase,
+                                              const double* __restrict H, const double* __restrict Q,
+                                              const double* __restrict J, const double* __restrict F,
+                                              double* __restrict Hn, double* __restrict Qn, double* __restrict highest,
+                                              double* __restrict lowest) {
+  const CharacteristicFeet a = characteristicFeet<kFriction, kUnsteady, kFused>(i, B, quadratic, frozenBase, H, Q, J, F);
+  const double q = (a.plus - a.minus) / (a.plusImpedance + a.minusImpedance);
+  storePoint<kEnvelope>(i, multiplyAdd<kFused>(-a.plusImpedance, q, a.plus), q, H, Hn, Qn, highest, lowest);
+}
+
+// With friction every point divides, Q_P = (C_P − C_M)/(B_P + B_M), and a double division takes about
+// two cycles per element whatever the vector width on some cores (docs/performance.md §Kernels).
+// Points j and k = j + 8 share one: with D = B_P + B_M and N = C_P − C_M, r = 1/(D_j D_k),
+// Q_j = N_j D_k r and Q_k = N_k D_j r. Four roundings instead of one (relative error ≤ 4·2⁻⁵³ ≈
+// 4.4e-16), the same scheme. D ≥ 2B > 0. D_j D_k overflows (r = 0, a zero flow) only with R|Q| near
+// 1e150 s/m², and a NaN or infinity at one point of a pair reaches its partner: both only in a run
+// that has long since diverged, which the failure check's runaway head bound stops first
+// (simulation.cpp). Without friction D = 2B is a constant and the kernel multiplies by 0.5/B.
 template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFused>
 [[gnu::always_inline]] inline void mocInteriorBody(int n, double B, double quadratic, double linear,
                                                    const double* __restrict H, const double* __restrict Q,
@@ -75,35 +133,43 @@ template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFu
     }
   } else {
     const double frozenBase = B + linear;
-    auto feetAt = [&](int i) {
-      return characteristicFeet<kFriction, kUnsteady, kFused>(i, B, quadratic, frozenBase, H, Q, J, F);
-    };
-    // Q_j and Q_k from one division; the head from the C+ characteristic.
-    auto pair = [&](int j, int k) {
-      const CharacteristicFeet a = feetAt(j), b = feetAt(k);
-      const double Da = a.plusImpedance + a.minusImpedance;
-      const double Db = b.plusImpedance + b.minusImpedance;
-      const double shared = 1.0 / (Da * Db);
-      const double qa = ((a.plus - a.minus) * Db) * shared;
-      const double qb = ((b.plus - b.minus) * Da) * shared;
-      storePoint<kEnvelope>(j, multiplyAdd<kFused>(-a.plusImpedance, qa, a.plus), qa, H, Hn, Qn, highest, lowest);
-      storePoint<kEnvelope>(k, multiplyAdd<kFused>(-b.plusImpedance, qb, b.plus), qb, H, Hn, Qn, highest, lowest);
-    };
-    // Blocks of 16 points, each point paired with the one 8 further on: eight pairs, one AVX-512
-    // vector or two AVX2 ones, and the kernel still walks the pipe once, front to back. (Pairs half a
-    // pipe apart, tried first, made twice the memory streams and were slower than a division per
-    // point once the convolution's state had pushed the pipe out of L1.) The pairing depends on n
-    // only, never on the instruction set, so the fused versions round alike.
     const int interior = n - 1, blocked = interior / 16 * 16;
     for (int block = 1; block < 1 + blocked; block += 16) {
-      for (int lane = 0; lane < 8; ++lane) pair(block + lane, block + lane + 8);
+      blockOfPairs<kFriction, kUnsteady, kEnvelope, kFused>(block, B, quadratic, frozenBase, H, Q, J, F, Hn, Qn, highest,
+                                                            lowest);
     }
-    // The last interior % 16 points divide alone (pipes of up to 16 reaches are all this loop).
     for (int i = 1 + blocked; i < n; ++i) {
-      const CharacteristicFeet a = feetAt(i);
-      const double q = (a.plus - a.minus) / (a.plusImpedance + a.minusImpedance);
-      storePoint<kEnvelope>(i, multiplyAdd<kFused>(-a.plusImpedance, q, a.plus), q, H, Hn, Qn, highest, lowest);
+      pointAlone<kFriction, kUnsteady, kEnvelope, kFused>(i, B, quadratic, frozenBase, H, Q, J, F, Hn, Qn, highest, lowest);
     }
+  }
+}
+
+// In place (mocInteriorKernelInPlace): the new level kMocInPlaceShift points below the old one
+// going up the pipe, above it going down. The blocks' and points' pointers are __restrict inside
+// each block (no value a block reads is one it writes: its feet are block − 1 … block + 16, its new
+// points 24 away), and not across them, so the blocks keep their order: going up, a block
+// overwrites only old points that the blocks below it have read.
+template <SteadyFrictionKind kFriction, bool kEnvelope, bool kFused, bool kAscending>
+[[gnu::always_inline]] inline void mocInteriorInPlaceBody(int n, double B, double quadratic, double linear,
+                                                          const double* H, const double* Q, const double* F,
+                                                          double* Hn, double* Qn, double* __restrict highest,
+                                                          double* __restrict lowest) {
+  static_assert(kFriction != SteadyFrictionKind::none, "without friction the kernel has no blocks of pairs");
+  const double frozenBase = B + linear;
+  const int interior = n - 1, blocked = interior / 16 * 16;
+  auto block = [&](int first) {
+    blockOfPairs<kFriction, false, kEnvelope, kFused>(first, B, quadratic, frozenBase, H, Q, nullptr, F, Hn, Qn, highest,
+                                                      lowest);
+  };
+  auto alone = [&](int i) {
+    pointAlone<kFriction, false, kEnvelope, kFused>(i, B, quadratic, frozenBase, H, Q, nullptr, F, Hn, Qn, highest, lowest);
+  };
+  if constexpr (kAscending) {
+    for (int first = 1; first < 1 + blocked; first += 16) block(first);
+    for (int i = 1 + blocked; i < n; ++i) alone(i);
+  } else {
+    for (int i = n - 1; i >= 1 + blocked; --i) alone(i);
+    for (int first = 1 + blocked - 16; first >= 1; first -= 16) block(first);
   }
 }
 
@@ -128,7 +194,22 @@ SURGE_MOC_INTERIOR_VERSION(mocInteriorAvx2Fma, true, __attribute__((target("avx2
 // of 40–70 reaches).
 SURGE_MOC_INTERIOR_VERSION(mocInteriorAvx512, true, __attribute__((target("avx512f,avx2,fma"))))
 #endif
+#define SURGE_MOC_INTERIOR_IN_PLACE_VERSION(name, fused, attributes)                                            \
+  template <SteadyFrictionKind kFriction, bool kEnvelope, bool kAscending>                                      \
+  attributes void name(int n, double B, double quadratic, double linear, const double* H, const double* Q,      \
+                       const double*, const double* F, double* Hn, double* Qn, double* highest, double* lowest) { \
+    mocInteriorInPlaceBody<kFriction, kEnvelope, fused, kAscending>(n, B, quadratic, linear, H, Q, F, Hn, Qn,     \
+                                                                    highest, lowest);                            \
+  }
+
+SURGE_MOC_INTERIOR_IN_PLACE_VERSION(mocInteriorInPlaceBaseline, kBaselineFused, )
+#if SURGE_INSTRUCTION_SET_VERSIONS
+SURGE_MOC_INTERIOR_IN_PLACE_VERSION(mocInteriorInPlaceAvx2Fma, true, __attribute__((target("avx2,fma"))))
+SURGE_MOC_INTERIOR_IN_PLACE_VERSION(mocInteriorInPlaceAvx512, true, __attribute__((target("avx512f,avx2,fma"))))
+#endif
+
 #undef SURGE_MOC_INTERIOR_VERSION
+#undef SURGE_MOC_INTERIOR_IN_PLACE_VERSION
 
 template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope>
 MocInteriorKernel version(InstructionSet set) {
@@ -147,7 +228,30 @@ MocInteriorKernel version(bool unsteady, bool envelope, InstructionSet set) {
   return envelope ? version<kFriction, false, true>(set) : version<kFriction, false, false>(set);
 }
 
+template <SteadyFrictionKind kFriction, bool kEnvelope, bool kAscending>
+MocInteriorKernel inPlaceVersion(InstructionSet set) {
+#if SURGE_INSTRUCTION_SET_VERSIONS
+  if (set == InstructionSet::avx512) return &mocInteriorInPlaceAvx512<kFriction, kEnvelope, kAscending>;
+  if (set == InstructionSet::avx2Fma) return &mocInteriorInPlaceAvx2Fma<kFriction, kEnvelope, kAscending>;
+#else
+  (void)set;
+#endif
+  return &mocInteriorInPlaceBaseline<kFriction, kEnvelope, kAscending>;
+}
+
+template <SteadyFrictionKind kFriction>
+MocInteriorKernel inPlaceVersion(bool envelope, MocSweep sweep, InstructionSet set) {
+  const bool up = sweep == MocSweep::ascending;
+  if (envelope) return up ? inPlaceVersion<kFriction, true, true>(set) : inPlaceVersion<kFriction, true, false>(set);
+  return up ? inPlaceVersion<kFriction, false, true>(set) : inPlaceVersion<kFriction, false, false>(set);
+}
+
 }  // namespace
+
+MocInteriorKernel mocInteriorKernelInPlace(SteadyFrictionKind friction, bool envelope, MocSweep sweep, InstructionSet set) {
+  if (friction == SteadyFrictionKind::quasi) return inPlaceVersion<SteadyFrictionKind::quasi>(envelope, sweep, set);
+  return inPlaceVersion<SteadyFrictionKind::frozen>(envelope, sweep, set);
+}
 
 MocInteriorKernel mocInteriorKernel(SteadyFrictionKind friction, bool unsteady, bool envelope, InstructionSet set) {
   switch (friction) {

@@ -25,4 +25,16 @@ using MocInteriorKernel = void (*)(int n, double B, double quadratic, double lin
 
 MocInteriorKernel mocInteriorKernel(SteadyFrictionKind friction, bool unsteady, bool envelope, InstructionSet set);
 
+// The same update for a segment that keeps one time level in place of two (MocSegment): the new
+// level is written kMocInPlaceShift points below the old one (Hn = H − 24, Qn = Q − 24) by a sweep
+// up the pipe, above it (Hn = H + 24) by a sweep down, which each overwrite only old points that
+// no later block reads. 24: more than a 16-point block's feet reach (block − 1 … block + 16), so a
+// block never overwrites what it reads itself, and whole cache lines, so that the new level's
+// vector stores start on lines as the old level's did. Steady friction (frozen or quasi-steady)
+// without unsteady friction, whose update needs both levels' flows. The same bits as
+// mocInteriorKernel for every version (tests/unit/moc_interior_kernel_test.cpp).
+enum class MocSweep { ascending, descending };
+inline constexpr int kMocInPlaceShift = 24;
+MocInteriorKernel mocInteriorKernelInPlace(SteadyFrictionKind friction, bool envelope, MocSweep sweep, InstructionSet set);
+
 }  // namespace surge

@@ -30,23 +30,61 @@ MocTimeLevelLayout mocTimeLevelLayout(std::size_t points) {
   return {stride, kDoublesPerCacheLine - 1};  // point 1 on a line
 }
 
+MocTimeLevelLayout mocInPlaceLevelLayout(std::size_t points) {
+  // Two rows (heads, flows), each with room for the level at either of its two places, point 1 of
+  // both on a line. The kernel's loads run 9–48 points ahead of its stores in the other row too, so
+  // the rows keep at least 1 KB apart modulo 4 KB.
+  constexpr std::size_t kPage = 4096, kNearest = 1024;  // bytes
+  std::size_t stride = roundUpToCacheLines(points + kMocInPlaceShift + kDoublesPerCacheLine - 1);
+  for (;;) {
+    const std::size_t offset = stride * sizeof(double) % kPage;
+    if (std::min(offset, kPage - offset) >= kNearest) break;
+    stride += kDoublesPerCacheLine;
+  }
+  return {stride, kDoublesPerCacheLine - 1};
+}
+
+namespace {
+
+// One level in place of two (mocInteriorKernelInPlace): steady friction alone, a pipe long enough
+// for the whole-line layout, and each step one pass of the kernel over it.
+bool qualifiesForOneLevel(const MocSegmentParameters& parameters, bool unsteady, bool inStretches, std::size_t points) {
+  return parameters.inPlace && !unsteady && !inStretches && parameters.steadyFriction.kind != SteadyFrictionKind::none &&
+         points >= kPackedRowsBelowPoints;
+}
+
+}  // namespace
+
 MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<UnsteadyFriction> unsteadyFriction,
                        double startHead, double endHead, double flow)
     : parameters_(parameters),
       unsteadyFriction_(std::move(unsteadyFriction)),
       points_(static_cast<std::size_t>(parameters.reaches) + 1),
-      levels_(4 * mocTimeLevelLayout(points_).stride) {
+      levels_(0) {  // sized below, once the layout is chosen
   const int n = parameters.reaches;
-  const auto [stride, firstRow] = mocTimeLevelLayout(points_);
-  double* const row = levels_.data() + firstRow;
-  head_ = row, flow_ = row + stride, nextHead_ = row + 2 * stride, nextFlow_ = row + 3 * stride;
-  linearHeadProfile(startHead, endHead, n, head_);
-  std::copy(head_, head_ + points_, nextHead_);
-  std::fill(flow_, flow_ + points_, flow);
-  std::fill(nextFlow_, nextFlow_ + points_, flow);
   convolution_ = dynamic_cast<ConvolutionFriction*>(unsteadyFriction_.get());
   inStretches_ = parameters.stretches && n - 1 > kStretchPoints &&
                  (convolution_ != nullptr || parameters.steadyFriction.kind == SteadyFrictionKind::quasi);
+  inPlace_ = qualifiesForOneLevel(parameters, unsteadyFriction_ != nullptr, inStretches_, points_);
+  if (inPlace_) {
+    // The level starts at the upper place of each row, so the first step sweeps up into the lower.
+    const auto [stride, firstRow] = mocInPlaceLevelLayout(points_);
+    levels_ = CacheAlignedArray(2 * stride);
+    upperHead_ = levels_.data() + firstRow + kMocInPlaceShift;
+    head_ = upperHead_, flow_ = upperHead_ + stride;
+    nextHead_ = nextFlow_ = nullptr;
+  } else {
+    const auto [stride, firstRow] = mocTimeLevelLayout(points_);
+    levels_ = CacheAlignedArray(4 * stride);
+    double* const row = levels_.data() + firstRow;
+    head_ = row, flow_ = row + stride, nextHead_ = row + 2 * stride, nextFlow_ = row + 3 * stride;
+  }
+  linearHeadProfile(startHead, endHead, n, head_);
+  std::fill(flow_, flow_ + points_, flow);
+  if (!inPlace_) {
+    std::copy(head_, head_ + points_, nextHead_);
+    std::fill(nextFlow_, nextFlow_ + points_, flow);
+  }
   if (parameters.steadyFriction.kind == SteadyFrictionKind::quasi) frictionImpedance_.assign(n + 1, 0.0);
   chooseInteriorKernel();
 }
@@ -69,11 +107,18 @@ EndRelation MocSegment::endRelation() const {
 }
 
 void MocSegment::chooseInteriorKernel() {
-  const bool unsteady = unsteadyFriction_ != nullptr;
-  interior_ = mocInteriorKernel(parameters_.steadyFriction.kind, unsteady, false, selectedInstructionSet());
-  interiorWithEnvelope_ = highest_ != nullptr && lowest_ != nullptr
-                              ? mocInteriorKernel(parameters_.steadyFriction.kind, unsteady, true, selectedInstructionSet())
-                              : nullptr;
+  const bool unsteady = unsteadyFriction_ != nullptr, envelope = highest_ != nullptr && lowest_ != nullptr;
+  const SteadyFrictionKind kind = parameters_.steadyFriction.kind;
+  const InstructionSet set = selectedInstructionSet();
+  if (inPlace_) {
+    interior_ = mocInteriorKernelInPlace(kind, false, MocSweep::ascending, set);
+    interiorDown_ = mocInteriorKernelInPlace(kind, false, MocSweep::descending, set);
+    interiorWithEnvelope_ = envelope ? mocInteriorKernelInPlace(kind, true, MocSweep::ascending, set) : nullptr;
+    interiorWithEnvelopeDown_ = envelope ? mocInteriorKernelInPlace(kind, true, MocSweep::descending, set) : nullptr;
+    return;
+  }
+  interior_ = mocInteriorKernel(kind, unsteady, false, set);
+  interiorWithEnvelope_ = envelope ? mocInteriorKernel(kind, unsteady, true, set) : nullptr;
 }
 
 void MocSegment::settleEnvelope() {
@@ -94,13 +139,15 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
     }
   });
   // With an envelope, one step leaves the interior's extremes alone and the next folds in both levels.
-  MocInteriorKernel interior = interior_;
-  if (interiorWithEnvelope_) {
-    if (envelopeOwed_) interior = interiorWithEnvelope_;
-    envelopeOwed_ = !envelopeOwed_;
-  }
-  // The ends first: the convolution's update may reach them inside the interior's sweep.
+  const bool foldEnvelope = interiorWithEnvelope_ != nullptr && envelopeOwed_;
+  if (interiorWithEnvelope_) envelopeOwed_ = !envelopeOwed_;
   const int n = parameters_.reaches;
+  if (inPlace_) {
+    advanceInPlace(start, end, foldEnvelope, quadratic, linear, F);
+    return;
+  }
+  MocInteriorKernel interior = foldEnvelope ? interiorWithEnvelope_ : interior_;
+  // The ends first: the convolution's update may reach them inside the interior's sweep.
   nextHead_[0] = start.head;
   nextFlow_[0] = -start.inflow;
   nextHead_[n] = end.head;
@@ -113,14 +160,41 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
              unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, nextHead_, nextFlow_, highest_, lowest_);
     if (unsteadyFriction_) unsteadyFriction_->update(nextFlow_, flow_);
   }
-  if (highest_) {
-    for (const int i : {0, n}) {
-      highest_[i] = nextHead_[i] > highest_[i] ? nextHead_[i] : highest_[i];
-      lowest_[i] = nextHead_[i] < lowest_[i] ? nextHead_[i] : lowest_[i];
-    }
-  }
+  foldEnds(nextHead_);
   std::swap(head_, nextHead_);
   std::swap(flow_, nextFlow_);
+}
+
+void MocSegment::foldEnds(const double* heads) {
+  if (!highest_) return;
+  for (const int i : {0, parameters_.reaches}) {
+    highest_[i] = heads[i] > highest_[i] ? heads[i] : highest_[i];
+    lowest_[i] = heads[i] < lowest_[i] ? heads[i] : lowest_[i];
+  }
+}
+
+// One level: from the upper place of each row the sweep goes up the pipe into the lower place, and
+// back down from there. The ends come after the interior, whose feet include the old points that
+// the new ends overwrite (going up, the new point n lies on old point n − 24; going down, the new
+// point 0 on old point 24).
+void MocSegment::advanceInPlace(const EndState& start, const EndState& end, bool foldEnvelope, double quadratic,
+                                double linear, const double* F) {
+  const int n = parameters_.reaches;
+  const bool up = head_ == upperHead_;
+  const std::ptrdiff_t shift = up ? -kMocInPlaceShift : kMocInPlaceShift;
+  double* const Hn = head_ + shift;
+  double* const Qn = flow_ + shift;
+  MocInteriorKernel interior = up ? (foldEnvelope ? interiorWithEnvelope_ : interior_)
+                                  : (foldEnvelope ? interiorWithEnvelopeDown_ : interiorDown_);
+  frictionImpedanceOf(0, n + 1);
+  interior(n, parameters_.impedance, quadratic, linear, head_, flow_, nullptr, F, Hn, Qn, highest_, lowest_);
+  Hn[0] = start.head;
+  Qn[0] = -start.inflow;
+  Hn[n] = end.head;
+  Qn[n] = end.inflow;
+  foldEnds(Hn);
+  head_ = Hn;
+  flow_ = Qn;
 }
 
 void MocSegment::frictionImpedanceOf(int begin, int end) {

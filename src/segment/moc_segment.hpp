@@ -36,6 +36,10 @@ struct MocTimeLevelLayout {
 };
 MocTimeLevelLayout mocTimeLevelLayout(std::size_t points);
 inline constexpr std::size_t kPackedRowsBelowPoints = 128;
+// A segment that keeps one level (MocSegment::inPlace_): two rows, heads and flows, each room for
+// the points at two places kMocInPlaceShift apart, point 1 of both on a cache line, the rows at
+// least 1 KB apart modulo 4 KB.
+MocTimeLevelLayout mocInPlaceLevelLayout(std::size_t points);
 
 struct MocSegmentParameters {
   int reaches = 1;
@@ -44,6 +48,9 @@ struct MocSegmentParameters {
   // Whether a step may go in stretches (MocSegment::inStretches_). Off, every step is one pass of
   // each stage over the whole pipe: the same bits, for the tests and benchmarks that compare the two.
   bool stretches = true;
+  // Whether a pipe that qualifies keeps one time level, updated in place (MocSegment::inPlace_). Off,
+  // two levels: the same bits, for the tests and benchmarks that compare the two.
+  bool inPlace = true;
 };
 
 class MocSegment final : public PipeSegment {
@@ -74,6 +81,8 @@ class MocSegment final : public PipeSegment {
   int envelopeVectorStart() const override { return 1; }  // the interior kernel's, points 1 … n − 1
   // Whether the steps go in stretches (inStretches_ below), for the test that compares the two.
   bool stepsInStretches() const { return inStretches_; }
+  // Whether the segment keeps one time level (inPlace_ below), for the tests that compare the two.
+  bool keepsOneLevel() const { return inPlace_; }
 
   std::span<const double> heads() const override { return {head_, points_}; }
   std::span<const double> flows() const override { return {flow_, points_}; }
@@ -84,6 +93,11 @@ class MocSegment final : public PipeSegment {
   void chooseInteriorKernel();
   // The lookup, the interior and the convolution's update a stretch of points at a time (below).
   void advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F);
+  // The step of a segment that keeps one level (inPlace_ below).
+  void advanceInPlace(const EndState& start, const EndState& end, bool foldEnvelope, double quadratic, double linear,
+                      const double* F);
+  // The ends' extremes, every step (the interior's are the kernel's).
+  void foldEnds(const double* heads);
   // Quasi-steady friction: F at points [begin, end) from the old level's flows; otherwise nothing.
   void frictionImpedanceOf(int begin, int end);
   double unsteadyLossAt(int point) const {
@@ -94,17 +108,25 @@ class MocSegment final : public PipeSegment {
   std::unique_ptr<UnsteadyFriction> unsteadyFriction_;
   // The two time levels, four rows of one cache-aligned block (mocTimeLevelLayout), each row's
   // point 1 (where the kernel's vector stores start) on a cache line; a step swaps the pointers.
+  // Or, with inPlace_, one level in two rows (mocInPlaceLevelLayout), which a step moves between
+  // the rows' two places: from 128 points on, a pipe with steady friction alone and no stretches.
+  // The kernel then reads and writes two rows instead of four: with the envelope, the rig's six
+  // arrays of 36 KB become four of 24 KB, inside a 32 KB L1 (docs/performance.md §A third machine).
   std::size_t points_;
   CacheAlignedArray levels_;
   double* head_;
   double* flow_;
   double* nextHead_;
   double* nextFlow_;
+  bool inPlace_ = false;
+  double* upperHead_ = nullptr;  // inPlace_: where the heads row's upper place starts
   std::vector<double> frictionImpedance_;  // quasi-steady only: F at each point of the old level
   double* highest_ = nullptr;  // trackEnvelope: the running extremes of the heads, or null
   double* lowest_ = nullptr;
-  MocInteriorKernel interior_ = nullptr;               // without the envelope
+  MocInteriorKernel interior_ = nullptr;               // without the envelope (inPlace_: sweeping up)
   MocInteriorKernel interiorWithEnvelope_ = nullptr;   // folding in two levels, when tracked
+  MocInteriorKernel interiorDown_ = nullptr;           // inPlace_: the same two sweeping down
+  MocInteriorKernel interiorWithEnvelopeDown_ = nullptr;
   bool envelopeOwed_ = false;  // the current level's interior heads are not in the extremes yet
   // A step in stretches of kStretchPoints points: each stretch's quasi-steady lookup, its interior,
   // and the convolution's update of the points behind it, while their flows are still in L1; every

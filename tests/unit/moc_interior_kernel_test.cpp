@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "segment/moc_interior_kernel.hpp"
+#include "stretch_comparison.hpp"
 
 namespace surge {
 namespace {
@@ -151,6 +152,53 @@ TEST(MocInteriorKernel, EveryVersionIsTheCharacteristicQuotientToRounding) {
           }
           EXPECT_LE(worstFlow, 9.0) << where;
           EXPECT_LE(worstHead, 14.0) << where;
+        }
+      }
+    }
+  }
+}
+
+// The in-place versions (a segment that keeps one level): the new level 24 points below the old one
+// on a sweep up, above it on a sweep down, in one array that holds both. Each must give the bits of
+// the two-level kernel of its instruction set, envelope included, and write nothing of that array
+// but the new level's points 1 … n − 1.
+TEST(MocInteriorKernel, InPlaceVersionsGiveTheBitsOfTheTwoLevelKernel) {
+  for (const InstructionSet set : kSets) {
+    if (!instructionSetAvailable(set)) continue;
+    for (const SteadyFrictionKind friction : {SteadyFrictionKind::frozen, SteadyFrictionKind::quasi}) {
+      for (const bool envelope : {false, true}) {
+        for (const MocSweep sweep : {MocSweep::ascending, MocSweep::descending}) {
+          for (const int reaches : reachCounts()) {
+            KernelCase expected = makeCase(reaches, 13u + static_cast<unsigned>(reaches));
+            const std::size_t points = static_cast<std::size_t>(reaches) + 1, shift = kMocInPlaceShift;
+            // The old level in the middle of each array, room for the new one on either side.
+            std::vector<double> heads(points + 2 * shift, -2.0), flows(points + 2 * shift, -2.0);
+            std::copy(expected.head.begin(), expected.head.end(), heads.begin() + shift);
+            std::copy(expected.flow.begin(), expected.flow.end(), flows.begin() + shift);
+            const std::vector<double> headsBefore = heads, flowsBefore = flows;
+            KernelCase actual = expected;
+            run(mocInteriorKernel(friction, false, envelope, set), expected, false);
+            const std::ptrdiff_t to = sweep == MocSweep::ascending ? 0 : 2 * kMocInPlaceShift;
+            mocInteriorKernelInPlace(friction, envelope, sweep, set)(
+                reaches, kImpedance, kQuadratic, kLinear, heads.data() + shift, flows.data() + shift, nullptr,
+                actual.impedance.data(), heads.data() + to, flows.data() + to, actual.highest.data(),
+                actual.lowest.data());
+            const std::string where = describe(set, friction, false, envelope, reaches) +
+                                      (sweep == MocSweep::ascending ? ", up" : ", down");
+            for (std::size_t slot = 0; slot < heads.size(); ++slot) {
+              const bool written = slot > static_cast<std::size_t>(to) && slot < static_cast<std::size_t>(to) + points - 1;
+              const std::size_t point = slot - static_cast<std::size_t>(to);
+              if (written) {
+                ASSERT_TRUE(testing::sameBits(&heads[slot], &expected.nextHead[point], 1)) << where << ", point " << point;
+                ASSERT_TRUE(testing::sameBits(&flows[slot], &expected.nextFlow[point], 1)) << where << ", point " << point;
+              } else {
+                ASSERT_TRUE(testing::sameBits(&heads[slot], &headsBefore[slot], 1)) << where << ", slot " << slot;
+                ASSERT_TRUE(testing::sameBits(&flows[slot], &flowsBefore[slot], 1)) << where << ", slot " << slot;
+              }
+            }
+            EXPECT_TRUE(sameBits(expected.highest, actual.highest)) << where;
+            EXPECT_TRUE(sameBits(expected.lowest, actual.lowest)) << where;
+          }
         }
       }
     }

@@ -1,0 +1,123 @@
+// A MOC pipe of 128 points or more with steady friction alone (frozen or quasi-steady, no
+// stretches) keeps one time level, updated in place: two rows instead of four, the new level
+// kMocInPlaceShift points below the old one on a sweep up the pipe and above it on a sweep down
+// (MocSegment::advanceInPlace, mocInteriorKernelInPlace). It must give the bits of the two-level
+// segment, which is what the same segment does with `inPlace` off.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "friction/friction_factor_table.hpp"
+#include "segment/moc_segment.hpp"
+#include "stretch_comparison.hpp"
+
+namespace surge {
+namespace {
+
+bool sameBits(std::span<const double> a, std::span<const double> b) {
+  return a.size() == b.size() && testing::sameBits(a.data(), b.data(), a.size());
+}
+
+bool startsALine(const double* value) { return reinterpret_cast<std::uintptr_t>(value) % kCacheLineBytes == 0; }
+
+MocSegmentParameters rigPipe(int reaches, SteadyFrictionKind steady) {
+  static const auto table = std::make_shared<const FrictionFactorTable>(0.05);
+  MocSegmentParameters parameters;
+  parameters.reaches = reaches;
+  parameters.impedance = 3.25e6;
+  parameters.steadyFriction.kind = steady;
+  parameters.steadyFriction.frozen = {1.2e9, 3e3};
+  parameters.steadyFriction.quasi = {2.0e3, 6.4e7, table};
+  return parameters;
+}
+
+// 300 steps with end states that change every step, the envelope tracked or not; heads, flows and
+// extremes compared after every step (so after sweeps up and sweeps down, and after steps that
+// fold the envelope and steps that leave it owed), then once more when settled.
+void compareOneLevelWithTwo(int reaches, SteadyFrictionKind steady, bool envelope) {
+  SCOPED_TRACE(std::to_string(reaches) + " reaches, " + testing::steadyFrictionName(steady) +
+               (envelope ? ", envelope" : ""));
+  const double flow = 7.17e-5;
+  MocSegmentParameters parameters = rigPipe(reaches, steady);
+  MocSegment oneLevel(parameters, nullptr, 46.14, 46.0, flow);
+  parameters.inPlace = false;
+  MocSegment twoLevels(parameters, nullptr, 46.14, 46.0, flow);
+  // The rule: 128 points or more, steady friction, and no stretches (quasi-steady λ goes in
+  // stretches beyond 257 points).
+  const bool expected = reaches + 1 >= 128 && steady != SteadyFrictionKind::none &&
+                        !(steady == SteadyFrictionKind::quasi && reaches - 1 > 256);
+  ASSERT_EQ(oneLevel.keepsOneLevel(), expected);
+  ASSERT_FALSE(twoLevels.keepsOneLevel());
+  const std::size_t points = static_cast<std::size_t>(reaches) + 1;
+  std::vector<double> extremes[4];
+  for (auto& values : extremes) values.assign(points, 46.0);
+  if (envelope) {
+    oneLevel.trackEnvelope(extremes[0].data(), extremes[1].data());
+    twoLevels.trackEnvelope(extremes[2].data(), extremes[3].data());
+  }
+  testing::RandomEndStates ends(static_cast<unsigned>(reaches), flow);
+  for (int step = 0; step < 300; ++step) {
+    const auto [start, end] = ends.next();
+    // The relations the node solves read come from the current level, whichever layout holds it.
+    ASSERT_EQ(oneLevel.startRelation().C, twoLevels.startRelation().C) << "step " << step;
+    ASSERT_EQ(oneLevel.endRelation().C, twoLevels.endRelation().C) << "step " << step;
+    oneLevel.advance(start, end);
+    twoLevels.advance(start, end);
+    ASSERT_TRUE(sameBits(oneLevel.heads(), twoLevels.heads())) << "heads, step " << step;
+    ASSERT_TRUE(sameBits(oneLevel.flows(), twoLevels.flows())) << "flows, step " << step;
+    ASSERT_TRUE(sameBits(extremes[0], extremes[2]) && sameBits(extremes[1], extremes[3])) << "envelope, step " << step;
+    if (expected) {
+      ASSERT_TRUE(startsALine(oneLevel.heads().data() + 1) && startsALine(oneLevel.flows().data() + 1)) << step;
+    }
+  }
+  oneLevel.settleEnvelope();
+  twoLevels.settleEnvelope();
+  EXPECT_TRUE(sameBits(extremes[0], extremes[2]) && sameBits(extremes[1], extremes[3])) << "envelope, settled";
+  EXPECT_NE(oneLevel.flows()[points / 2], flow);  // the run did something
+}
+
+TEST(MocInPlace, OneLevelGivesTheBitsOfTwo) {
+  // Around the 128-point threshold, the 16-point blocks' remainders (0, 1, 15), one stretch's 257
+  // points, past it (where quasi-steady λ goes in stretches and keeps two levels), and the rig.
+  for (const int reaches : {126, 127, 128, 129, 143, 144, 200, 256, 257, 258, 761}) {
+    for (const SteadyFrictionKind steady :
+         {SteadyFrictionKind::frozen, SteadyFrictionKind::quasi, SteadyFrictionKind::none}) {
+      for (const bool envelope : {false, true}) {
+        compareOneLevelWithTwo(reaches, steady, envelope);
+        if (::testing::Test::HasFatalFailure()) return;
+      }
+    }
+  }
+}
+
+TEST(MocInPlace, LevelMovesBetweenTheTwoPlacesOfEachRow) {
+  MocSegment segment(rigPipe(761, SteadyFrictionKind::frozen), nullptr, 46.14, 46.0, 7.17e-5);
+  ASSERT_TRUE(segment.keepsOneLevel());
+  const double* upper = segment.heads().data();
+  const std::ptrdiff_t rows = segment.flows().data() - segment.heads().data();
+  EXPECT_EQ(static_cast<std::size_t>(rows), mocInPlaceLevelLayout(762).stride);
+  segment.advance({46.14, -7.17e-5}, {46.0, 7.17e-5});
+  EXPECT_EQ(segment.heads().data(), upper - kMocInPlaceShift);  // a sweep up writes below
+  EXPECT_EQ(segment.flows().data() - segment.heads().data(), rows);
+  segment.advance({46.14, -7.17e-5}, {46.0, 7.17e-5});
+  EXPECT_EQ(segment.heads().data(), upper);  // and a sweep down back above
+}
+
+TEST(MocInPlace, LayoutHasRoomForBothPlacesOnLinesAndKeepsTheRowsApartModulo4KB) {
+  for (std::size_t points = kPackedRowsBelowPoints; points <= 20000; ++points) {
+    const auto [stride, firstRow] = mocInPlaceLevelLayout(points);
+    ASSERT_EQ(firstRow, kDoublesPerCacheLine - 1) << points;  // point 1 of the lower place on a line
+    ASSERT_EQ(kMocInPlaceShift % kDoublesPerCacheLine, 0u);   // and so of the upper one
+    ASSERT_EQ(stride % kDoublesPerCacheLine, 0u) << points;
+    ASSERT_GE(stride, firstRow + kMocInPlaceShift + points) << points;
+    const std::size_t offset = stride * sizeof(double) % 4096;
+    ASSERT_GE(std::min(offset, 4096 - offset), 1024u) << points;
+  }
+}
+
+}  // namespace
+}  // namespace surge
