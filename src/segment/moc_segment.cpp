@@ -31,9 +31,11 @@ MocTimeLevelLayout mocTimeLevelLayout(std::size_t points) {
 }
 
 MocTimeLevelLayout mocInPlaceLevelLayout(std::size_t points) {
-  // Two rows (heads, flows), each with room for the level at either of its two places, point 1 of
-  // both on a line. The kernel's loads run 9–48 points ahead of its stores in the other row too, so
-  // the rows keep at least 1 KB apart modulo 4 KB.
+  // Two rows (heads, flows), each with room for the level at either of its two places. Short rows
+  // packed as mocTimeLevelLayout packs them (an even count); longer ones with point 1 of both places
+  // on a line. The kernel's loads run 9–48 points ahead of its stores in the other row too, so long
+  // rows keep at least 1 KB apart modulo 4 KB.
+  if (points < kPackedRowsBelowPoints) return {(points + kMocInPlaceShift + 1) / 2 * 2, 0};
   constexpr std::size_t kPage = 4096, kNearest = 1024;  // bytes
   std::size_t stride = roundUpToCacheLines(points + kMocInPlaceShift + kDoublesPerCacheLine - 1);
   for (;;) {
@@ -46,11 +48,12 @@ MocTimeLevelLayout mocInPlaceLevelLayout(std::size_t points) {
 
 namespace {
 
-// One level in place of two (mocInteriorKernelInPlace): steady friction alone, a pipe long enough
-// for the whole-line layout, and each step one pass of the kernel over it.
+// One level in place of two (mocInteriorKernelInPlace): steady friction alone, each step one pass
+// of the kernel over the pipe, and enough points that the two rows of points + 24 are at most
+// three quarters of four rows of points.
 bool qualifiesForOneLevel(const MocSegmentParameters& parameters, bool unsteady, bool inStretches, std::size_t points) {
   return parameters.inPlace && !unsteady && !inStretches && parameters.steadyFriction.kind != SteadyFrictionKind::none &&
-         points >= kPackedRowsBelowPoints;
+         points >= kOneLevelFromPoints;
 }
 
 }  // namespace

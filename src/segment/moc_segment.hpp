@@ -40,6 +40,7 @@ inline constexpr std::size_t kPackedRowsBelowPoints = 128;
 // the points at two places kMocInPlaceShift apart, point 1 of both on a cache line, the rows at
 // least 1 KB apart modulo 4 KB.
 MocTimeLevelLayout mocInPlaceLevelLayout(std::size_t points);
+inline constexpr std::size_t kOneLevelFromPoints = 2 * kMocInPlaceShift;
 
 struct MocSegmentParameters {
   int reaches = 1;

@@ -1,5 +1,4 @@
-// A MOC pipe of 128 points or more with steady friction alone (frozen or quasi-steady, no
-// stretches) keeps one time level, updated in place: two rows instead of four, the new level
+// A MOC pipe with steady friction alone (frozen or quasi-steady, no stretches) keeps one time level, updated in place: two rows instead of four, the new level
 // kMocInPlaceShift points below the old one on a sweep up the pipe and above it on a sweep down
 // (MocSegment::advanceInPlace, mocInteriorKernelInPlace). It must give the bits of the two-level
 // segment, which is what the same segment does with `inPlace` off.
@@ -46,10 +45,10 @@ void compareOneLevelWithTwo(int reaches, SteadyFrictionKind steady, bool envelop
   MocSegment oneLevel(parameters, nullptr, 46.14, 46.0, flow);
   parameters.inPlace = false;
   MocSegment twoLevels(parameters, nullptr, 46.14, 46.0, flow);
-  // The rule: 128 points or more, steady friction, and no stretches (quasi-steady λ goes in
-  // stretches beyond 257 points).
-  const bool expected = reaches + 1 >= 128 && steady != SteadyFrictionKind::none &&
-                        !(steady == SteadyFrictionKind::quasi && reaches - 1 > 256);
+  // The rule: steady friction, no stretches (quasi-steady λ goes in stretches beyond 257 points),
+  // and 48 points or more (two rows of points + 24 at most three quarters of four rows of points).
+  const bool expected = steady != SteadyFrictionKind::none &&
+                        !(steady == SteadyFrictionKind::quasi && reaches - 1 > 256) && reaches + 1 >= 48;
   ASSERT_EQ(oneLevel.keepsOneLevel(), expected);
   ASSERT_FALSE(twoLevels.keepsOneLevel());
   const std::size_t points = static_cast<std::size_t>(reaches) + 1;
@@ -70,7 +69,7 @@ void compareOneLevelWithTwo(int reaches, SteadyFrictionKind steady, bool envelop
     ASSERT_TRUE(sameBits(oneLevel.heads(), twoLevels.heads())) << "heads, step " << step;
     ASSERT_TRUE(sameBits(oneLevel.flows(), twoLevels.flows())) << "flows, step " << step;
     ASSERT_TRUE(sameBits(extremes[0], extremes[2]) && sameBits(extremes[1], extremes[3])) << "envelope, step " << step;
-    if (expected) {
+    if (expected && points >= kPackedRowsBelowPoints) {
       ASSERT_TRUE(startsALine(oneLevel.heads().data() + 1) && startsALine(oneLevel.flows().data() + 1)) << step;
     }
   }
@@ -81,9 +80,11 @@ void compareOneLevelWithTwo(int reaches, SteadyFrictionKind steady, bool envelop
 }
 
 TEST(MocInPlace, OneLevelGivesTheBitsOfTwo) {
-  // Around the 128-point threshold, the 16-point blocks' remainders (0, 1, 15), one stretch's 257
-  // points, past it (where quasi-steady λ goes in stretches and keeps two levels), and the rig.
-  for (const int reaches : {126, 127, 128, 129, 143, 144, 200, 256, 257, 258, 761}) {
+  // Short pipes (no block of 16, one, a large network's 40–70 reaches, around the 48 points from
+  // which a pipe keeps one level), around the 128-point
+  // threshold of the whole-line layout, the 16-point blocks' remainders (0, 1, 15), one stretch's
+  // 257 points, past it (where quasi-steady λ goes in stretches and keeps two levels), and the rig.
+  for (const int reaches : {1, 2, 3, 16, 17, 18, 40, 46, 47, 48, 55, 70, 126, 127, 128, 129, 143, 144, 200, 256, 257, 258, 761}) {
     for (const SteadyFrictionKind steady :
          {SteadyFrictionKind::frozen, SteadyFrictionKind::quasi, SteadyFrictionKind::none}) {
       for (const bool envelope : {false, true}) {
@@ -108,6 +109,13 @@ TEST(MocInPlace, LevelMovesBetweenTheTwoPlacesOfEachRow) {
 }
 
 TEST(MocInPlace, LayoutHasRoomForBothPlacesOnLinesAndKeepsTheRowsApartModulo4KB) {
+  for (std::size_t points = kOneLevelFromPoints; points < kPackedRowsBelowPoints; ++points) {  // packed, as two levels are
+    const auto [stride, firstRow] = mocInPlaceLevelLayout(points);
+    ASSERT_EQ(firstRow, 0u) << points;
+    ASSERT_EQ(stride % 2, 0u) << points;
+    ASSERT_GE(stride, points + static_cast<std::size_t>(kMocInPlaceShift)) << points;
+    ASSERT_LE(stride, points + static_cast<std::size_t>(kMocInPlaceShift) + 1) << points;
+  }
   for (std::size_t points = kPackedRowsBelowPoints; points <= 20000; ++points) {
     const auto [stride, firstRow] = mocInPlaceLevelLayout(points);
     ASSERT_EQ(firstRow, kDoublesPerCacheLine - 1) << points;  // point 1 of the lower place on a line
