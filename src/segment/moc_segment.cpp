@@ -48,11 +48,10 @@ MocTimeLevelLayout mocInPlaceLevelLayout(std::size_t points) {
 
 namespace {
 
-// One level in place of two (mocInteriorKernelInPlace): steady friction alone, each step one pass
-// of the kernel over the pipe, and enough points that the two rows of points + 24 are at most
-// three quarters of four rows of points.
-bool qualifiesForOneLevel(const MocSegmentParameters& parameters, bool unsteady, bool inStretches, std::size_t points) {
-  return parameters.inPlace && !unsteady && !inStretches && parameters.steadyFriction.kind != SteadyFrictionKind::none &&
+// One level in place of two (mocInteriorKernelInPlace): steady friction alone, and enough points
+// that the two rows of points + 24 are at most three quarters of four rows of points.
+bool qualifiesForOneLevel(const MocSegmentParameters& parameters, bool unsteady, std::size_t points) {
+  return parameters.inPlace && !unsteady && parameters.steadyFriction.kind != SteadyFrictionKind::none &&
          points >= kOneLevelFromPoints;
 }
 
@@ -68,7 +67,7 @@ MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<U
   convolution_ = dynamic_cast<ConvolutionFriction*>(unsteadyFriction_.get());
   inStretches_ = parameters.stretches && n - 1 > kStretchPoints &&
                  (convolution_ != nullptr || parameters.steadyFriction.kind == SteadyFrictionKind::quasi);
-  inPlace_ = qualifiesForOneLevel(parameters, unsteadyFriction_ != nullptr, inStretches_, points_);
+  inPlace_ = qualifiesForOneLevel(parameters, unsteadyFriction_ != nullptr, points_);
   if (inPlace_) {
     // The level starts at the upper place of each row, so the first step sweeps up into the lower.
     const auto [stride, firstRow] = mocInPlaceLevelLayout(points_);
@@ -156,7 +155,7 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
   nextHead_[n] = end.head;
   nextFlow_[n] = end.inflow;
   if (inStretches_) {
-    advanceInStretches(interior, quadratic, linear, F);
+    advanceInStretches(interior, quadratic, linear, F, nextHead_, nextFlow_);
   } else {
     frictionImpedanceOf(0, n + 1);
     interior(n, parameters_.impedance, quadratic, linear, head_, flow_,
@@ -179,7 +178,10 @@ void MocSegment::foldEnds(const double* heads) {
 // One level: from the upper place of each row the sweep goes up the pipe into the lower place, and
 // back down from there. The ends come after the interior, whose feet include the old points that
 // the new ends overwrite (going up, the new point n lies on old point n − 24; going down, the new
-// point 0 on old point 24).
+// point 0 on old point 24). In stretches (quasi-steady λ), the stretches go up the pipe when the
+// sweep does and down when it does; each stretch's lookup reads old flows that no stretch before it
+// has overwritten (going up, those from its first foot on, where the stretches below wrote no
+// higher than 24 points below it; going down, those below the stretch above it).
 void MocSegment::advanceInPlace(const EndState& start, const EndState& end, bool foldEnvelope, double quadratic,
                                 double linear, const double* F) {
   const int n = parameters_.reaches;
@@ -189,8 +191,13 @@ void MocSegment::advanceInPlace(const EndState& start, const EndState& end, bool
   double* const Qn = flow_ + shift;
   MocInteriorKernel interior = up ? (foldEnvelope ? interiorWithEnvelope_ : interior_)
                                   : (foldEnvelope ? interiorWithEnvelopeDown_ : interiorDown_);
-  frictionImpedanceOf(0, n + 1);
-  interior(n, parameters_.impedance, quadratic, linear, head_, flow_, nullptr, F, Hn, Qn, highest_, lowest_);
+  if (inStretches_) {
+    backward_ = !up;
+    advanceInStretches(interior, quadratic, linear, F, Hn, Qn);
+  } else {
+    frictionImpedanceOf(0, n + 1);
+    interior(n, parameters_.impedance, quadratic, linear, head_, flow_, nullptr, F, Hn, Qn, highest_, lowest_);
+  }
   Hn[0] = start.head;
   Qn[0] = -start.inflow;
   Hn[n] = end.head;
@@ -217,13 +224,12 @@ void MocSegment::frictionImpedanceOf(int begin, int end) {
 // are those of the whole pipe (kStretchPoints is a multiple of 16), so the values are the same bits
 // as the lookup, the interior and the update each over the whole pipe
 // (tests/unit/moc_stretches_test.cpp).
-void MocSegment::advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F) {
+void MocSegment::advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F,
+                                    double* Hn, double* Qn) {
   const int n = parameters_.reaches, interiorPoints = n - 1;
   const double* H = head_;
   const double* Q = flow_;
   const double* J = unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr;
-  double* Hn = nextHead_;
-  double* Qn = nextFlow_;
   auto stretch = [&](int offset, int count) {
     interior(count + 1, parameters_.impedance, quadratic, linear, H + offset, Q + offset, J ? J + offset : nullptr,
              F ? F + offset : nullptr, Hn + offset, Qn + offset, highest_ ? highest_ + offset : nullptr,

@@ -93,7 +93,9 @@ class MocSegment final : public PipeSegment {
   // The interior kernel for this pipe's friction and envelope, on the widest instruction set.
   void chooseInteriorKernel();
   // The lookup, the interior and the convolution's update a stretch of points at a time (below).
-  void advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F);
+  // Hn and Qn: where the new level goes (the other two rows, or the level's other place).
+  void advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F, double* Hn,
+                          double* Qn);
   // The step of a segment that keeps one level (inPlace_ below).
   void advanceInPlace(const EndState& start, const EndState& end, bool foldEnvelope, double quadratic, double linear,
                       const double* F);
@@ -110,7 +112,7 @@ class MocSegment final : public PipeSegment {
   // The two time levels, four rows of one cache-aligned block (mocTimeLevelLayout), each row's
   // point 1 (where the kernel's vector stores start) on a cache line; a step swaps the pointers.
   // Or, with inPlace_, one level in two rows (mocInPlaceLevelLayout), which a step moves between
-  // the rows' two places: from 128 points on, a pipe with steady friction alone and no stretches.
+  // the rows' two places: a pipe of kOneLevelFromPoints points or more with steady friction alone.
   // The kernel then reads and writes two rows instead of four: with the envelope, the rig's six
   // arrays of 36 KB become four of 24 KB, inside a 32 KB L1 (docs/performance.md §A third machine).
   std::size_t points_;

@@ -1,4 +1,4 @@
-// A MOC pipe with steady friction alone (frozen or quasi-steady, no stretches) keeps one time level, updated in place: two rows instead of four, the new level
+// A MOC pipe with steady friction alone (frozen or quasi-steady λ, in stretches or not) keeps one time level, updated in place: two rows instead of four, the new level
 // kMocInPlaceShift points below the old one on a sweep up the pipe and above it on a sweep down
 // (MocSegment::advanceInPlace, mocInteriorKernelInPlace). It must give the bits of the two-level
 // segment, which is what the same segment does with `inPlace` off.
@@ -45,10 +45,10 @@ void compareOneLevelWithTwo(int reaches, SteadyFrictionKind steady, bool envelop
   MocSegment oneLevel(parameters, nullptr, 46.14, 46.0, flow);
   parameters.inPlace = false;
   MocSegment twoLevels(parameters, nullptr, 46.14, 46.0, flow);
-  // The rule: steady friction, no stretches (quasi-steady λ goes in stretches beyond 257 points),
-  // and 48 points or more (two rows of points + 24 at most three quarters of four rows of points).
-  const bool expected = steady != SteadyFrictionKind::none &&
-                        !(steady == SteadyFrictionKind::quasi && reaches - 1 > 256) && reaches + 1 >= 48;
+  // The rule: steady friction and 48 points or more (two rows of points + 24 at most three quarters
+  // of four rows of points). Quasi-steady λ goes in stretches beyond 257 points, one level or two.
+  const bool expected = steady != SteadyFrictionKind::none && reaches + 1 >= 48;
+  ASSERT_EQ(oneLevel.stepsInStretches(), twoLevels.stepsInStretches());
   ASSERT_EQ(oneLevel.keepsOneLevel(), expected);
   ASSERT_FALSE(twoLevels.keepsOneLevel());
   const std::size_t points = static_cast<std::size_t>(reaches) + 1;
@@ -83,8 +83,10 @@ TEST(MocInPlace, OneLevelGivesTheBitsOfTwo) {
   // Short pipes (no block of 16, one, a large network's 40–70 reaches, around the 48 points from
   // which a pipe keeps one level), around the 128-point
   // threshold of the whole-line layout, the 16-point blocks' remainders (0, 1, 15), one stretch's
-  // 257 points, past it (where quasi-steady λ goes in stretches and keeps two levels), and the rig.
-  for (const int reaches : {1, 2, 3, 16, 17, 18, 40, 46, 47, 48, 55, 70, 126, 127, 128, 129, 143, 144, 200, 256, 257, 258, 761}) {
+  // 257 points, past it (where quasi-steady λ goes in stretches), stretches whose last one has 1, 7,
+  // 8 and 16 points, and the rig.
+  for (const int reaches : {1, 2, 3, 16, 17, 18, 40, 46, 47, 48, 55, 70, 126, 127, 128, 129, 143, 144, 200, 256, 257,
+                            258, 264, 265, 273, 513, 761}) {
     for (const SteadyFrictionKind steady :
          {SteadyFrictionKind::frozen, SteadyFrictionKind::quasi, SteadyFrictionKind::none}) {
       for (const bool envelope : {false, true}) {
