@@ -88,7 +88,11 @@ template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFu
                                                 const double* __restrict J, const double* __restrict F,
                                                 double* __restrict Hn, double* __restrict Qn,
                                                 double* __restrict highest, double* __restrict lowest) {
+#if defined(__clang__)
+#pragma clang loop vectorize(assume_safety)
+#else
 #pragma GCC ivdep
+#endif
   for (int lane = 0; lane < 8; ++lane) {
     pairOfPoints<kFriction, kUnsteady, kEnvelope, kFused>(block + lane, block + lane + 8, B, quadratic, frozenBase, H, Q,
                                                           J, F, Hn, Qn, highest, lowest);
@@ -249,8 +253,12 @@ MocInteriorKernel inPlaceVersion(bool envelope, MocSweep sweep, InstructionSet s
 }  // namespace
 
 MocInteriorKernel mocInteriorKernelInPlace(SteadyFrictionKind friction, bool envelope, MocSweep sweep, InstructionSet set) {
-  if (friction == SteadyFrictionKind::quasi) return inPlaceVersion<SteadyFrictionKind::quasi>(envelope, sweep, set);
-  return inPlaceVersion<SteadyFrictionKind::frozen>(envelope, sweep, set);
+  switch (friction) {
+    case SteadyFrictionKind::none: return nullptr;  // no blocks of pairs to keep apart
+    case SteadyFrictionKind::frozen: return inPlaceVersion<SteadyFrictionKind::frozen>(envelope, sweep, set);
+    case SteadyFrictionKind::quasi: break;
+  }
+  return inPlaceVersion<SteadyFrictionKind::quasi>(envelope, sweep, set);
 }
 
 MocInteriorKernel mocInteriorKernel(SteadyFrictionKind friction, bool unsteady, bool envelope, InstructionSet set) {

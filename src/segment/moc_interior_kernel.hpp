@@ -31,8 +31,9 @@ MocInteriorKernel mocInteriorKernel(SteadyFrictionKind friction, bool unsteady, 
 // no later block reads. 24: more than a 16-point block's feet reach (block − 1 … block + 16), so a
 // block never overwrites what it reads itself, and whole cache lines, so that the new level's
 // vector stores start on lines as the old level's did. Steady friction (frozen or quasi-steady)
-// without unsteady friction, whose update needs both levels' flows. The same bits as
-// mocInteriorKernel for every version (tests/unit/moc_interior_kernel_test.cpp).
+// without unsteady friction, whose update needs both levels' flows; null for `none`, whose loop has
+// no blocks (a pipe without friction keeps two levels). The same bits as mocInteriorKernel for
+// every version (tests/unit/moc_interior_kernel_test.cpp; the AVX-512 one only where it runs).
 enum class MocSweep { ascending, descending };
 inline constexpr int kMocInPlaceShift = 24;
 MocInteriorKernel mocInteriorKernelInPlace(SteadyFrictionKind friction, bool envelope, MocSweep sweep, InstructionSet set);

@@ -33,7 +33,7 @@ MocTimeLevelLayout mocTimeLevelLayout(std::size_t points) {
 MocTimeLevelLayout mocInPlaceLevelLayout(std::size_t points) {
   // Two rows (heads, flows), each with room for the level at either of its two places. Short rows
   // packed as mocTimeLevelLayout packs them (an even count); longer ones with point 1 of both places
-  // on a line. The kernel's loads run 9–48 points ahead of its stores in the other row too, so long
+  // on a line. The kernel's loads run 8–56 points ahead of its stores in the other row too, so long
   // rows keep at least 1 KB apart modulo 4 KB.
   if (points < kPackedRowsBelowPoints) return {(points + kMocInPlaceShift + 1) / 2 * 2, 0};
   constexpr std::size_t kPage = 4096, kNearest = 1024;  // bytes

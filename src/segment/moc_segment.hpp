@@ -37,8 +37,8 @@ struct MocTimeLevelLayout {
 MocTimeLevelLayout mocTimeLevelLayout(std::size_t points);
 inline constexpr std::size_t kPackedRowsBelowPoints = 128;
 // A segment that keeps one level (MocSegment::inPlace_): two rows, heads and flows, each room for
-// the points at two places kMocInPlaceShift apart, point 1 of both on a cache line, the rows at
-// least 1 KB apart modulo 4 KB.
+// the points at two places kMocInPlaceShift apart. From kPackedRowsBelowPoints points on, point 1 of
+// both places on a cache line and the rows at least 1 KB apart modulo 4 KB; shorter rows packed.
 MocTimeLevelLayout mocInPlaceLevelLayout(std::size_t points);
 inline constexpr std::size_t kOneLevelFromPoints = 2 * kMocInPlaceShift;
 

@@ -34,32 +34,35 @@ MocSegmentParameters rigPipe(int reaches, SteadyFrictionKind steady) {
   return parameters;
 }
 
-// 300 steps with end states that change every step, the envelope tracked or not; heads, flows and
-// extremes compared after every step (so after sweeps up and sweeps down, and after steps that
-// fold the envelope and steps that leave it owed), then once more when settled.
-void compareOneLevelWithTwo(int reaches, SteadyFrictionKind steady, bool envelope) {
+// 301 steps with end states that change every step, the envelope tracked or not; heads, flows and
+// extremes compared after every step, then once more when settled (after an odd count the last
+// level is owed). The envelope is tracked from the start (its folds then come on the sweeps down)
+// or from the second step (on the sweeps up), so both sweeps fold it.
+void compareOneLevelWithTwo(int reaches, SteadyFrictionKind steady, int envelopeFrom) {
   SCOPED_TRACE(std::to_string(reaches) + " reaches, " + testing::steadyFrictionName(steady) +
-               (envelope ? ", envelope" : ""));
+               (envelopeFrom < 0 ? "" : ", envelope from step " + std::to_string(envelopeFrom)));
   const double flow = 7.17e-5;
   MocSegmentParameters parameters = rigPipe(reaches, steady);
   MocSegment oneLevel(parameters, nullptr, 46.14, 46.0, flow);
   parameters.inPlace = false;
   MocSegment twoLevels(parameters, nullptr, 46.14, 46.0, flow);
   // The rule: steady friction and 48 points or more (two rows of points + 24 at most three quarters
-  // of four rows of points). Quasi-steady λ goes in stretches beyond 257 points, one level or two.
+  // of four rows of points). Quasi-steady λ goes in stretches from 258 reaches on (more than 256
+  // interior points), one level or two.
   const bool expected = steady != SteadyFrictionKind::none && reaches + 1 >= 48;
-  ASSERT_EQ(oneLevel.stepsInStretches(), twoLevels.stepsInStretches());
   ASSERT_EQ(oneLevel.keepsOneLevel(), expected);
   ASSERT_FALSE(twoLevels.keepsOneLevel());
+  ASSERT_EQ(oneLevel.stepsInStretches(), twoLevels.stepsInStretches());
   const std::size_t points = static_cast<std::size_t>(reaches) + 1;
   std::vector<double> extremes[4];
   for (auto& values : extremes) values.assign(points, 46.0);
-  if (envelope) {
-    oneLevel.trackEnvelope(extremes[0].data(), extremes[1].data());
-    twoLevels.trackEnvelope(extremes[2].data(), extremes[3].data());
-  }
   testing::RandomEndStates ends(static_cast<unsigned>(reaches), flow);
-  for (int step = 0; step < 300; ++step) {
+  for (int step = 0; step < 301; ++step) {
+    if (step == envelopeFrom) {
+      for (auto& values : extremes) std::copy(oneLevel.heads().begin(), oneLevel.heads().end(), values.begin());
+      oneLevel.trackEnvelope(extremes[0].data(), extremes[1].data());
+      twoLevels.trackEnvelope(extremes[2].data(), extremes[3].data());
+    }
     const auto [start, end] = ends.next();
     // The relations the node solves read come from the current level, whichever layout holds it.
     ASSERT_EQ(oneLevel.startRelation().C, twoLevels.startRelation().C) << "step " << step;
@@ -76,21 +79,24 @@ void compareOneLevelWithTwo(int reaches, SteadyFrictionKind steady, bool envelop
   oneLevel.settleEnvelope();
   twoLevels.settleEnvelope();
   EXPECT_TRUE(sameBits(extremes[0], extremes[2]) && sameBits(extremes[1], extremes[3])) << "envelope, settled";
+  if (envelopeFrom >= 0) {  // the settled envelope holds the last level
+    for (std::size_t i = 0; i < points; ++i) ASSERT_GE(extremes[0][i], oneLevel.heads()[i]) << i;
+  }
   EXPECT_NE(oneLevel.flows()[points / 2], flow);  // the run did something
 }
 
 TEST(MocInPlace, OneLevelGivesTheBitsOfTwo) {
-  // Short pipes (no block of 16, one, a large network's 40–70 reaches, around the 48 points from
-  // which a pipe keeps one level), around the 128-point
-  // threshold of the whole-line layout, the 16-point blocks' remainders (0, 1, 15), one stretch's
-  // 257 points, past it (where quasi-steady λ goes in stretches), stretches whose last one has 1, 7,
-  // 8 and 16 points, and the rig.
-  for (const int reaches : {1, 2, 3, 16, 17, 18, 40, 46, 47, 48, 55, 70, 126, 127, 128, 129, 143, 144, 200, 256, 257,
-                            258, 264, 265, 273, 513, 761}) {
+  // Pipes that keep two levels (no block of 16, one, up to 46 reaches), around the 48 points from
+  // which a pipe keeps one level (47, 48), a large network's 40–70 reaches, around the 128-point
+  // threshold of the whole-line layout, interiors whose last block leaves 0, 1 or 15 points alone
+  // (129, 130, 144 reaches), one stretch (257 reaches: 256 interior points), two stretches whose
+  // last one has 1, 7, 8 and 16 points (258, 264, 265, 273), and the rig.
+  for (const int reaches : {1, 2, 3, 16, 17, 18, 40, 46, 47, 48, 55, 70, 126, 127, 128, 129, 130, 143, 144, 200, 256,
+                            257, 258, 264, 265, 273, 513, 761}) {
     for (const SteadyFrictionKind steady :
          {SteadyFrictionKind::frozen, SteadyFrictionKind::quasi, SteadyFrictionKind::none}) {
-      for (const bool envelope : {false, true}) {
-        compareOneLevelWithTwo(reaches, steady, envelope);
+      for (const int envelopeFrom : {-1, 0, 1}) {
+        compareOneLevelWithTwo(reaches, steady, envelopeFrom);
         if (::testing::Test::HasFatalFailure()) return;
       }
     }

@@ -163,6 +163,9 @@ TEST(MocInteriorKernel, EveryVersionIsTheCharacteristicQuotientToRounding) {
 // the two-level kernel of its instruction set, envelope included, and write nothing of that array
 // but the new level's points 1 … n − 1.
 TEST(MocInteriorKernel, InPlaceVersionsGiveTheBitsOfTheTwoLevelKernel) {
+  // Without friction there is none: such a pipe keeps two levels.
+  EXPECT_EQ(mocInteriorKernelInPlace(SteadyFrictionKind::none, false, MocSweep::ascending, InstructionSet::baseline),
+            nullptr);
   for (const InstructionSet set : kSets) {
     if (!instructionSetAvailable(set)) continue;
     for (const SteadyFrictionKind friction : {SteadyFrictionKind::frozen, SteadyFrictionKind::quasi}) {

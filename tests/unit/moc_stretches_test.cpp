@@ -1,7 +1,8 @@
 // A MOC pipe of more than one stretch (256 interior points) with convolution friction or quasi-steady
 // λ runs its quasi-steady lookup, interior and convolution update stretch by stretch, every other
 // step backward (MocSegment::advanceInStretches). It must give the bits of one pass of each over the
-// whole pipe, which is what the same segment does with `stretches` off.
+// whole pipe, which is what the same segment does with `stretches` off; for steady friction alone,
+// with one time level (the default) and with two.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -37,8 +38,9 @@ std::string caseName(int reaches, SteadyFrictionKind steady, Unsteady unsteady, 
 // the selected one): a stretch's bounds split the pipe into other blocks of the update than the
 // whole pipe's, which must round alike. The envelope is compared at every step. One call, one case.
 void compareStretchedWithWhole(int reaches, SteadyFrictionKind steady, Unsteady unsteady, bool envelope,
-                               InstructionSet version) {
-  SCOPED_TRACE(caseName(reaches, steady, unsteady, envelope) + ", update " + instructionSetName(version));
+                               InstructionSet version, bool inPlace) {
+  SCOPED_TRACE(caseName(reaches, steady, unsteady, envelope) + ", update " + instructionSetName(version) +
+               (inPlace ? "" : ", two levels"));
   const double impedance = 3.25e6, flow = 7.17e-5;
   const double dx = 0.02, waveSpeed = 1250.0, area = std::numbers::pi * 0.01 * 0.01;
   static const auto table = std::make_shared<const FrictionFactorTable>(0.05);
@@ -48,6 +50,7 @@ void compareStretchedWithWhole(int reaches, SteadyFrictionKind steady, Unsteady 
   parameters.steadyFriction.kind = steady;
   parameters.steadyFriction.frozen = {1.2e9, 3e3};
   parameters.steadyFriction.quasi = {2.0e3, 6.4e7, table};
+  parameters.inPlace = inPlace;
   const int points = reaches + 1;
   auto friction = [&] {
     return testing::stretchedUnsteadyFriction(unsteady, version, points, waveSpeed, dx, dx / waveSpeed, area);
@@ -98,8 +101,13 @@ TEST(MocStretches, GiveTheBitsOfOnePassOfEachStageOverTheWholePipe) {
           // Every version of the convolution's update; the other models have one.
           for (const InstructionSet version : versions) {
             if (unsteady != Unsteady::convolution && version != versions.front()) continue;
-            compareStretchedWithWhole(reaches, steady, unsteady, envelope, version);
-            if (::testing::Test::HasFatalFailure()) return;
+            // A pipe with steady friction alone keeps one level unless told not to (moc_segment.hpp),
+            // so quasi-steady λ in stretches runs both ways.
+            for (const bool inPlace : {true, false}) {
+              if (!inPlace && (unsteady != Unsteady::none || steady == SteadyFrictionKind::none)) continue;
+              compareStretchedWithWhole(reaches, steady, unsteady, envelope, version, inPlace);
+              if (::testing::Test::HasFatalFailure()) return;
+            }
           }
         }
       }
