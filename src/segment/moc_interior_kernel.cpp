@@ -56,8 +56,8 @@ template <bool kEnvelope>
 // 4.4e-16), the same scheme. D ≥ 2B > 0. D_j D_k overflows (r = 0, a zero flow) only with R|Q| near
 // 1e150 s/m², and a NaN or infinity at one point of a pair reaches its partner: both only in a run
 // that has long since diverged, which the failure check's runaway head bound stops first
-// (simulation.cpp). Without friction D = 2B is a constant and the kernel multiplies by 0.5/B.
-// Points j and k = j + 8 from one division; each head from its C+ characteristic.
+// (simulation.cpp). Here: points j and k = j + 8 from one division; each head from its C+
+// characteristic.
 template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFused>
 [[gnu::always_inline]] inline void pairOfPoints(int j, int k, double B, double quadratic, double frozenBase,
                                                 const double* __restrict H, const double* __restrict Q,
@@ -111,14 +111,8 @@ template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFu
   storePoint<kEnvelope>(i, multiplyAdd<kFused>(-a.plusImpedance, q, a.plus), q, H, Hn, Qn, highest, lowest);
 }
 
-// With friction every point divides, Q_P = (C_P − C_M)/(B_P + B_M), and a double division takes about
-// two cycles per element whatever the vector width on some cores (docs/performance.md §Kernels).
-// Points j and k = j + 8 share one: with D = B_P + B_M and N = C_P − C_M, r = 1/(D_j D_k),
-// Q_j = N_j D_k r and Q_k = N_k D_j r. Four roundings instead of one (relative error ≤ 4·2⁻⁵³ ≈
-// 4.4e-16), the same scheme. D ≥ 2B > 0. D_j D_k overflows (r = 0, a zero flow) only with R|Q| near
-// 1e150 s/m², and a NaN or infinity at one point of a pair reaches its partner: both only in a run
-// that has long since diverged, which the failure check's runaway head bound stops first
-// (simulation.cpp). Without friction D = 2B is a constant and the kernel multiplies by 0.5/B.
+// The interior with friction in blocks of pairs and points alone (above); without, D = 2B is a
+// constant and each point multiplies by 0.5/B.
 template <SteadyFrictionKind kFriction, bool kUnsteady, bool kEnvelope, bool kFused>
 [[gnu::always_inline]] inline void mocInteriorBody(int n, double B, double quadratic, double linear,
                                                    const double* __restrict H, const double* __restrict Q,

@@ -10,6 +10,27 @@
 
 namespace surge {
 
+namespace {
+
+// `rows` rows of at least `doubles` each, whole cache lines long with row 0 seven doubles into the
+// block (so each row's point 1 starts a line), one line longer at a time until no two rows are
+// within `nearestBytes` of each other modulo 4 KB.
+MocTimeLevelLayout wholeLineRows(std::size_t doubles, std::size_t rows, std::size_t nearestBytes) {
+  constexpr std::size_t kPage = 4096;
+  auto apart = [&](std::size_t stride) {
+    for (std::size_t distance = 1; distance < rows; ++distance) {
+      const std::size_t offset = distance * stride * sizeof(double) % kPage;
+      if (std::min(offset, kPage - offset) < nearestBytes) return false;
+    }
+    return true;
+  };
+  std::size_t stride = roundUpToCacheLines(doubles + kDoublesPerCacheLine - 1);
+  while (!apart(stride)) stride += kDoublesPerCacheLine;
+  return {stride, kDoublesPerCacheLine - 1};
+}
+
+}  // namespace
+
 MocTimeLevelLayout mocTimeLevelLayout(std::size_t points) {
   // Short rows side by side, two doubles apart at most (as std::vector's 16-byte grid had them): a
   // large network's pipes of 10–20 reaches stream their state from beyond L2 every step, and rows
@@ -17,17 +38,7 @@ MocTimeLevelLayout mocTimeLevelLayout(std::size_t points) {
   // slower (docs/performance.md §A third machine). Four such rows span less than 4 KB, and a row
   // is its own length from the next, so they cannot meet modulo 4 KB either.
   if (points < kPackedRowsBelowPoints) return {(points + 1) / 2 * 2, 0};
-  constexpr std::size_t kPage = 4096, kNearest = 512;  // bytes
-  auto apart = [](std::size_t stride) {
-    for (std::size_t rows = 1; rows <= 3; ++rows) {
-      const std::size_t offset = rows * stride * sizeof(double) % kPage;
-      if (std::min(offset, kPage - offset) < kNearest) return false;
-    }
-    return true;
-  };
-  std::size_t stride = roundUpToCacheLines(points + kDoublesPerCacheLine - 1);
-  while (!apart(stride)) stride += kDoublesPerCacheLine;
-  return {stride, kDoublesPerCacheLine - 1};  // point 1 on a line
+  return wholeLineRows(points, 4, 512);
 }
 
 MocTimeLevelLayout mocInPlaceLevelLayout(std::size_t points) {
@@ -36,14 +47,7 @@ MocTimeLevelLayout mocInPlaceLevelLayout(std::size_t points) {
   // on a line. The kernel's loads run 8–56 points ahead of its stores in the other row too, so long
   // rows keep at least 1 KB apart modulo 4 KB.
   if (points < kPackedRowsBelowPoints) return {(points + kMocInPlaceShift + 1) / 2 * 2, 0};
-  constexpr std::size_t kPage = 4096, kNearest = 1024;  // bytes
-  std::size_t stride = roundUpToCacheLines(points + kMocInPlaceShift + kDoublesPerCacheLine - 1);
-  for (;;) {
-    const std::size_t offset = stride * sizeof(double) % kPage;
-    if (std::min(offset, kPage - offset) >= kNearest) break;
-    stride += kDoublesPerCacheLine;
-  }
-  return {stride, kDoublesPerCacheLine - 1};
+  return wholeLineRows(points + kMocInPlaceShift, 2, 1024);
 }
 
 namespace {
@@ -144,65 +148,47 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
   const bool foldEnvelope = interiorWithEnvelope_ != nullptr && envelopeOwed_;
   if (interiorWithEnvelope_) envelopeOwed_ = !envelopeOwed_;
   const int n = parameters_.reaches;
-  if (inPlace_) {
-    advanceInPlace(start, end, foldEnvelope, quadratic, linear, F);
-    return;
-  }
-  MocInteriorKernel interior = foldEnvelope ? interiorWithEnvelope_ : interior_;
-  // The ends first: the convolution's update may reach them inside the interior's sweep.
-  nextHead_[0] = start.head;
-  nextFlow_[0] = -start.inflow;
-  nextHead_[n] = end.head;
-  nextFlow_[n] = end.inflow;
-  if (inStretches_) {
-    advanceInStretches(interior, quadratic, linear, F, nextHead_, nextFlow_);
-  } else {
-    frictionImpedanceOf(0, n + 1);
-    interior(n, parameters_.impedance, quadratic, linear, head_, flow_,
-             unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, nextHead_, nextFlow_, highest_, lowest_);
-    if (unsteadyFriction_) unsteadyFriction_->update(nextFlow_, flow_);
-  }
-  foldEnds(nextHead_);
-  std::swap(head_, nextHead_);
-  std::swap(flow_, nextFlow_);
-}
-
-void MocSegment::foldEnds(const double* heads) {
-  if (!highest_) return;
-  for (const int i : {0, parameters_.reaches}) {
-    highest_[i] = heads[i] > highest_[i] ? heads[i] : highest_[i];
-    lowest_[i] = heads[i] < lowest_[i] ? heads[i] : lowest_[i];
-  }
-}
-
-// One level: from the upper place of each row the sweep goes up the pipe into the lower place, and
-// back down from there. The ends come after the interior, whose feet include the old points that
-// the new ends overwrite (going up, the new point n lies on old point n − 24; going down, the new
-// point 0 on old point 24). In stretches (quasi-steady λ), the stretches go up the pipe when the
-// sweep does and down when it does; each stretch's lookup reads old flows that no stretch before it
-// has overwritten (going up, those from its first foot on, where the stretches below wrote no
-// higher than 24 points below it; going down, those below the stretch above it).
-void MocSegment::advanceInPlace(const EndState& start, const EndState& end, bool foldEnvelope, double quadratic,
-                                double linear, const double* F) {
-  const int n = parameters_.reaches;
-  const bool up = head_ == upperHead_;
+  // Where the new level goes: the other two rows, or with one level its other place, 24 points
+  // below the old one when the step sweeps up the pipe from the upper place, above it when it
+  // sweeps down from the lower one.
+  const bool up = !inPlace_ || head_ == upperHead_;
   const std::ptrdiff_t shift = up ? -kMocInPlaceShift : kMocInPlaceShift;
-  double* const Hn = head_ + shift;
-  double* const Qn = flow_ + shift;
+  double* const Hn = inPlace_ ? head_ + shift : nextHead_;
+  double* const Qn = inPlace_ ? flow_ + shift : nextFlow_;
   MocInteriorKernel interior = up ? (foldEnvelope ? interiorWithEnvelope_ : interior_)
                                   : (foldEnvelope ? interiorWithEnvelopeDown_ : interiorDown_);
+  auto setEnds = [&] {
+    Hn[0] = start.head;
+    Qn[0] = -start.inflow;
+    Hn[n] = end.head;
+    Qn[n] = end.inflow;
+  };
+  // With two levels the ends first: the convolution's update may reach them inside the interior's
+  // sweep. With one, after the interior, whose feet include the old points that the new ends
+  // overwrite (going up, the new point n lies on old point n − 24; going down, the new point 0 on
+  // old point 24).
+  if (!inPlace_) setEnds();
   if (inStretches_) {
-    backward_ = !up;
+    // With one level (quasi-steady λ) the stretches go up the pipe when the sweep does and down
+    // when it does, so each stretch's lookup reads old flows that no stretch before it has
+    // overwritten: going up, those from its first foot on, where the stretches below wrote no
+    // higher than 24 points below it; going down, those below the stretch above it.
+    if (inPlace_) backward_ = !up;
     advanceInStretches(interior, quadratic, linear, F, Hn, Qn);
   } else {
     frictionImpedanceOf(0, n + 1);
-    interior(n, parameters_.impedance, quadratic, linear, head_, flow_, nullptr, F, Hn, Qn, highest_, lowest_);
+    interior(n, parameters_.impedance, quadratic, linear, head_, flow_,
+             unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, Hn, Qn, highest_, lowest_);
+    if (unsteadyFriction_) unsteadyFriction_->update(Qn, flow_);
   }
-  Hn[0] = start.head;
-  Qn[0] = -start.inflow;
-  Hn[n] = end.head;
-  Qn[n] = end.inflow;
-  foldEnds(Hn);
+  if (inPlace_) setEnds();
+  if (highest_) {
+    for (const int i : {0, n}) {
+      highest_[i] = Hn[i] > highest_[i] ? Hn[i] : highest_[i];
+      lowest_[i] = Hn[i] < lowest_[i] ? Hn[i] : lowest_[i];
+    }
+  }
+  if (!inPlace_) nextHead_ = head_, nextFlow_ = flow_;
   head_ = Hn;
   flow_ = Qn;
 }

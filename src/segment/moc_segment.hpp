@@ -96,11 +96,6 @@ class MocSegment final : public PipeSegment {
   // Hn and Qn: where the new level goes (the other two rows, or the level's other place).
   void advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F, double* Hn,
                           double* Qn);
-  // The step of a segment that keeps one level (inPlace_ below).
-  void advanceInPlace(const EndState& start, const EndState& end, bool foldEnvelope, double quadratic, double linear,
-                      const double* F);
-  // The ends' extremes, every step (the interior's are the kernel's).
-  void foldEnds(const double* heads);
   // Quasi-steady friction: F at points [begin, end) from the old level's flows; otherwise nothing.
   void frictionImpedanceOf(int begin, int end);
   double unsteadyLossAt(int point) const {

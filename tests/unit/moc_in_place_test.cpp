@@ -1,6 +1,6 @@
 // A MOC pipe with steady friction alone (frozen or quasi-steady λ, in stretches or not) keeps one time level, updated in place: two rows instead of four, the new level
 // kMocInPlaceShift points below the old one on a sweep up the pipe and above it on a sweep down
-// (MocSegment::advanceInPlace, mocInteriorKernelInPlace). It must give the bits of the two-level
+// (MocSegment::advance, mocInteriorKernelInPlace). It must give the bits of the two-level
 // segment, which is what the same segment does with `inPlace` off.
 #include <gtest/gtest.h>
 
