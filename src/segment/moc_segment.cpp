@@ -78,7 +78,7 @@ MocSegment::MocSegment(const MocSegmentParameters& parameters, std::unique_ptr<U
     levels_ = CacheAlignedArray(2 * stride);
     upperHead_ = levels_.data() + firstRow + kMocInPlaceShift;
     head_ = upperHead_, flow_ = upperHead_ + stride;
-    nextHead_ = nextFlow_ = nullptr;
+    nextHead_ = head_ - kMocInPlaceShift, nextFlow_ = flow_ - kMocInPlaceShift;
   } else {
     const auto [stride, firstRow] = mocTimeLevelLayout(points_);
     levels_ = CacheAlignedArray(4 * stride);
@@ -117,10 +117,14 @@ void MocSegment::chooseInteriorKernel() {
   const SteadyFrictionKind kind = parameters_.steadyFriction.kind;
   const InstructionSet set = selectedInstructionSet();
   if (inPlace_) {
-    interior_ = mocInteriorKernelInPlace(kind, false, MocSweep::ascending, set);
-    interiorDown_ = mocInteriorKernelInPlace(kind, false, MocSweep::descending, set);
-    interiorWithEnvelope_ = envelope ? mocInteriorKernelInPlace(kind, true, MocSweep::ascending, set) : nullptr;
-    interiorWithEnvelopeDown_ = envelope ? mocInteriorKernelInPlace(kind, true, MocSweep::descending, set) : nullptr;
+    // From the upper place the next step sweeps up the pipe into the lower one, and back down.
+    const bool up = head_ == upperHead_;
+    const MocSweep next = up ? MocSweep::ascending : MocSweep::descending;
+    const MocSweep after = up ? MocSweep::descending : MocSweep::ascending;
+    interior_ = mocInteriorKernelInPlace(kind, false, next, set);
+    otherSweep_ = mocInteriorKernelInPlace(kind, false, after, set);
+    interiorWithEnvelope_ = envelope ? mocInteriorKernelInPlace(kind, true, next, set) : nullptr;
+    otherSweepWithEnvelope_ = envelope ? mocInteriorKernelInPlace(kind, true, after, set) : nullptr;
     return;
   }
   interior_ = mocInteriorKernel(kind, unsteady, false, set);
@@ -145,23 +149,17 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
     }
   });
   // With an envelope, one step leaves the interior's extremes alone and the next folds in both levels.
-  const bool foldEnvelope = interiorWithEnvelope_ != nullptr && envelopeOwed_;
-  if (interiorWithEnvelope_) envelopeOwed_ = !envelopeOwed_;
+  MocInteriorKernel interior = interior_;
+  if (interiorWithEnvelope_) {
+    if (envelopeOwed_) interior = interiorWithEnvelope_;
+    envelopeOwed_ = !envelopeOwed_;
+  }
   const int n = parameters_.reaches;
-  // Where the new level goes: the other two rows, or with one level its other place, 24 points
-  // below the old one when the step sweeps up the pipe from the upper place, above it when it
-  // sweeps down from the lower one.
-  const bool up = !inPlace_ || head_ == upperHead_;
-  const std::ptrdiff_t shift = up ? -kMocInPlaceShift : kMocInPlaceShift;
-  double* const Hn = inPlace_ ? head_ + shift : nextHead_;
-  double* const Qn = inPlace_ ? flow_ + shift : nextFlow_;
-  MocInteriorKernel interior = up ? (foldEnvelope ? interiorWithEnvelope_ : interior_)
-                                  : (foldEnvelope ? interiorWithEnvelopeDown_ : interiorDown_);
   auto setEnds = [&] {
-    Hn[0] = start.head;
-    Qn[0] = -start.inflow;
-    Hn[n] = end.head;
-    Qn[n] = end.inflow;
+    nextHead_[0] = start.head;
+    nextFlow_[0] = -start.inflow;
+    nextHead_[n] = end.head;
+    nextFlow_[n] = end.inflow;
   };
   // With two levels the ends first: the convolution's update may reach them inside the interior's
   // sweep. With one, after the interior, whose feet include the old points that the new ends
@@ -173,24 +171,30 @@ void MocSegment::advance(const EndState& start, const EndState& end) {
     // when it does, so each stretch's lookup reads old flows that no stretch before it has
     // overwritten: going up, those from its first foot on, where the stretches below wrote no
     // higher than 24 points below it; going down, those below the stretch above it.
-    if (inPlace_) backward_ = !up;
-    advanceInStretches(interior, quadratic, linear, F, Hn, Qn);
+    if (inPlace_) backward_ = head_ != upperHead_;
+    advanceInStretches(interior, quadratic, linear, F);
   } else {
     frictionImpedanceOf(0, n + 1);
     interior(n, parameters_.impedance, quadratic, linear, head_, flow_,
-             unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, Hn, Qn, highest_, lowest_);
-    if (unsteadyFriction_) unsteadyFriction_->update(Qn, flow_);
+             unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr, F, nextHead_, nextFlow_, highest_, lowest_);
+    if (unsteadyFriction_) unsteadyFriction_->update(nextFlow_, flow_);
   }
-  if (inPlace_) setEnds();
+  if (inPlace_) {
+    setEnds();
+    // The next step sweeps the other way.
+    std::swap(interior_, otherSweep_);
+    std::swap(interiorWithEnvelope_, otherSweepWithEnvelope_);
+  }
   if (highest_) {
     for (const int i : {0, n}) {
-      highest_[i] = Hn[i] > highest_[i] ? Hn[i] : highest_[i];
-      lowest_[i] = Hn[i] < lowest_[i] ? Hn[i] : lowest_[i];
+      highest_[i] = nextHead_[i] > highest_[i] ? nextHead_[i] : highest_[i];
+      lowest_[i] = nextHead_[i] < lowest_[i] ? nextHead_[i] : lowest_[i];
     }
   }
-  if (!inPlace_) nextHead_ = head_, nextFlow_ = flow_;
-  head_ = Hn;
-  flow_ = Qn;
+  // The new level becomes current, and the old one's rows (or, with one level, its place) the next
+  // step's destination.
+  std::swap(head_, nextHead_);
+  std::swap(flow_, nextFlow_);
 }
 
 void MocSegment::frictionImpedanceOf(int begin, int end) {
@@ -210,12 +214,13 @@ void MocSegment::frictionImpedanceOf(int begin, int end) {
 // are those of the whole pipe (kStretchPoints is a multiple of 16), so the values are the same bits
 // as the lookup, the interior and the update each over the whole pipe
 // (tests/unit/moc_stretches_test.cpp).
-void MocSegment::advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F,
-                                    double* Hn, double* Qn) {
+void MocSegment::advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F) {
   const int n = parameters_.reaches, interiorPoints = n - 1;
   const double* H = head_;
   const double* Q = flow_;
   const double* J = unsteadyFriction_ ? unsteadyFriction_->headLoss() : nullptr;
+  double* Hn = nextHead_;
+  double* Qn = nextFlow_;
   auto stretch = [&](int offset, int count) {
     interior(count + 1, parameters_.impedance, quadratic, linear, H + offset, Q + offset, J ? J + offset : nullptr,
              F ? F + offset : nullptr, Hn + offset, Qn + offset, highest_ ? highest_ + offset : nullptr,

@@ -93,9 +93,7 @@ class MocSegment final : public PipeSegment {
   // The interior kernel for this pipe's friction and envelope, on the widest instruction set.
   void chooseInteriorKernel();
   // The lookup, the interior and the convolution's update a stretch of points at a time (below).
-  // Hn and Qn: where the new level goes (the other two rows, or the level's other place).
-  void advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F, double* Hn,
-                          double* Qn);
+  void advanceInStretches(MocInteriorKernel interior, double quadratic, double linear, const double* F);
   // Quasi-steady friction: F at points [begin, end) from the old level's flows; otherwise nothing.
   void frictionImpedanceOf(int begin, int end);
   double unsteadyLossAt(int point) const {
@@ -114,17 +112,17 @@ class MocSegment final : public PipeSegment {
   CacheAlignedArray levels_;
   double* head_;
   double* flow_;
-  double* nextHead_;
+  double* nextHead_;  // where the step writes the new level: the other rows, or the level's other place
   double* nextFlow_;
   bool inPlace_ = false;
   double* upperHead_ = nullptr;  // inPlace_: where the heads row's upper place starts
   std::vector<double> frictionImpedance_;  // quasi-steady only: F at each point of the old level
   double* highest_ = nullptr;  // trackEnvelope: the running extremes of the heads, or null
   double* lowest_ = nullptr;
-  MocInteriorKernel interior_ = nullptr;               // without the envelope (inPlace_: sweeping up)
+  MocInteriorKernel interior_ = nullptr;               // the next step's, without the envelope
   MocInteriorKernel interiorWithEnvelope_ = nullptr;   // folding in two levels, when tracked
-  MocInteriorKernel interiorDown_ = nullptr;           // inPlace_: the same two sweeping down
-  MocInteriorKernel interiorWithEnvelopeDown_ = nullptr;
+  MocInteriorKernel otherSweep_ = nullptr;             // inPlace_: the same two sweeping the other way,
+  MocInteriorKernel otherSweepWithEnvelope_ = nullptr;  // which each step swaps with the two above
   bool envelopeOwed_ = false;  // the current level's interior heads are not in the extremes yet
   // A step in stretches of kStretchPoints points: each stretch's quasi-steady lookup, its interior,
   // and the convolution's update of the points behind it, while their flows are still in L1; every
