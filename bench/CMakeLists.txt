@@ -1,7 +1,7 @@
 # Google Benchmark programs: ns per node-step of the kernels and whole-run times (docs/performance.md).
 add_executable(surge_benchmarks moc_benchmark.cpp convolution_benchmark.cpp sph_benchmark.cpp node_benchmark.cpp
   output_benchmark.cpp
-  bare_moc_kernel_benchmark.cpp core_clock_benchmark.cpp)
+  bare_moc_kernel_benchmark.cpp core_clock_benchmark.cpp network_benchmark.cpp)
 # The bare kernel gets every instruction of the machine it is built on, as the bare loop below does.
 set_source_files_properties(bare_moc_kernel_benchmark.cpp PROPERTIES COMPILE_OPTIONS -march=native)
 target_include_directories(surge_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/src)
