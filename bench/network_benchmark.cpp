@@ -16,6 +16,7 @@
 
 #include "surge/loader.hpp"
 #include "surge/simulation.hpp"
+#include "util/format_number.hpp"
 
 namespace surge {
 namespace {
@@ -47,7 +48,7 @@ void largeNetworkSteps(benchmark::State& state) {
   const auto pipes = static_cast<double>(simulation->network().pipes.size());
   const double steps = static_cast<double>(state.iterations()) * kSteps;
   state.counters["time_per_pipe_step"] = benchmark::Counter(steps * pipes, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.SetLabel(std::to_string(static_cast<long>(pipes)) + " pipes, dx " + std::to_string(dx).substr(0, 4) + " m");
+  state.SetLabel(std::to_string(static_cast<long>(pipes)) + " pipes, dx " + formatNumber(dx) + " m");
 }
 // dx in tenths of a metre: 10 m (pipes of 11–21 points) and 2.5 m (41–81).
 BENCHMARK(largeNetworkSteps)->Name("BM_LargeNetworkSteps")->Arg(100)->Arg(25)->ArgName("dx_decimetres")
