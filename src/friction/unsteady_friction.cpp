@@ -55,15 +55,23 @@ ConvolutionFriction::ConvolutionFriction(const ExponentialSum& weighting, Convol
 namespace {
 
 // The update, per instruction set (util/instruction_set.hpp chooses, as for the MOC kernel).
-// The state is each term's decayed sum of flow changes, z_k = y_k / b_k, so that a term costs two
-// multiply-adds, z_k ← a_k z_k + ΔQ and S ← b_k z_k + S, instead of two multiplies and two adds for
-// y_k ← a_k y_k + b_k ΔQ, S ← S + y_k: 12–16 % faster per node-step on the Intel machine. S is the
-// same sum, Σ b_k z_k = Σ y_k; only the rounding differs. On a pipe whose history does not fit in L1
-// (the rig's 762 points: 61 KB) the update is within a quarter of the time it takes just to stream
-// that history through L2 (bench/convolution_benchmark.cpp; docs/performance.md §Kernels). Every
-// point adds its terms in the order k = 0, 1, … in every version; the fused versions (AVX2 + FMA, AVX-512, and the baseline where the
-// target has a fast FMA) round each multiply-add once and so give the same bits, the unfused x86-64
-// baseline rounds twice (tests/unit/convolution_test.cpp).
+// The state is each term's decayed sum of flow changes, z_k = y_k / b_k, so that a term costs
+// z_k ← a_k z_k + ΔQ and one multiply-add S ← b_k z_k + S, instead of two multiplies and two adds
+// for y_k ← a_k y_k + b_k ΔQ, S ← S + y_k: 12–16 % faster per node-step on the Intel machine. S is
+// the same sum, Σ b_k z_k = Σ y_k; only the rounding differs.
+// z_k is a multiply and then an add in every version, never one fused multiply-add: on an AMD EPYC
+// of the Zen 3 family a 256-bit store of a fused multiply-add's result took about 1.5 cycles, of a
+// multiply's or an add's one (BM_StoreAfterMultiplyAdd), and the update stores every z_k. With the
+// fused z_k the update took 1.49–1.52 ns a point with the history in L1 (201 points) and 1.53–1.55
+// on the rig's 762, with the multiply and add 1.09–1.11 and 1.29–1.33 (2026-12-18,
+// docs/performance.md §Session 21); just streaming that history, each value loaded, added to and
+// stored back, takes 0.89 and 1.01 ns there (bench/convolution_benchmark.cpp). The sum stays fused: it is never stored, and as a
+// multiply and an add each point's chain of dependent steps is half as long again (3 + 3 cycles a
+// term against 4), which made the update 10–18 % slower (1.22 and 1.49 ns).
+// Every point adds its terms in the order k = 0, 1, … in every version; the versions that fuse
+// (AVX2 + FMA, AVX-512, and the baseline where the target has a fast FMA) round each S ← b_k z_k + S
+// once and so give the same bits, the unfused x86-64 baseline rounds it twice (tests/unit/
+// convolution_test.cpp).
 
 // One point j: its terms, then loss = scale · Σ b_k z_k.
 template <bool kFused>
@@ -75,7 +83,7 @@ template <bool kFused>
   double sum = 0.0;
   for (int k = 0; k < terms; ++k) {
     double& z = state[k * stride + j];
-    z = multiplyAdd<kFused>(decay[k], z, change);
+    z = decay[k] * z + change;  // never fused, in every version (above)
     sum = multiplyAdd<kFused>(gain[k], z, sum);
   }
   loss[j] = sum * scale;
@@ -161,7 +169,7 @@ template <int kVectors>
     double* z = state + k * stride + j;
     const __m256d a = _mm256_set1_pd(decay[k]), b = _mm256_set1_pd(gain[k]);
     for (int v = 0; v < kVectors; ++v) {
-      const __m256d history = _mm256_fmadd_pd(a, _mm256_loadu_pd(z + 4 * v), change[v]);
+      const __m256d history = _mm256_add_pd(_mm256_mul_pd(a, _mm256_loadu_pd(z + 4 * v)), change[v]);
       _mm256_storeu_pd(z + 4 * v, history);
       sum[v] = _mm256_fmadd_pd(b, history, sum[v]);
     }
@@ -206,7 +214,7 @@ template <int kVectors>
     double* z = state + k * stride + j;
     const __m512d a = _mm512_set1_pd(decay[k]), b = _mm512_set1_pd(gain[k]);
     for (int v = 0; v < kVectors; ++v) {
-      const __m512d history = _mm512_fmadd_pd(a, _mm512_loadu_pd(z + 8 * v), change[v]);
+      const __m512d history = _mm512_add_pd(_mm512_mul_pd(a, _mm512_loadu_pd(z + 8 * v)), change[v]);
       _mm512_storeu_pd(z + 8 * v, history);
       sum[v] = _mm512_fmadd_pd(b, history, sum[v]);
     }

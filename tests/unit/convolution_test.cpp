@@ -149,8 +149,9 @@ TEST(Convolution, ExponentialSumsAgainstTheExactZielkeConvolution) {
 // number of 4- and 8-point blocks after them) and the rig's 762, over random flow histories, at the rig's Δτ (a_k from 0.95 to 1) and at a stiff one (Δτ = 1e-4,
 // nΔτ up to 35: a_k down to 6e-16).
 //  * Bit for bit against the same update written out per point in plain double, in the same term
-//    order: fused (std::fma) for the versions that fuse, a·b + c for the unfused baseline. This holds
-//    on any machine, whichever versions it has.
+//    order: z_k by a multiply and an add in every version, the sum fused (std::fma) in the versions
+//    that fuse and a·b + c in the unfused baseline. This holds on any machine, whichever versions it
+//    has.
 //  * Against the textbook recursion y_k ← a_k y_k + b_k ΔQ, J = s Σ y_k in long double, within the
 //    rounding of the arithmetic: per step each z_k takes at most two roundings (a multiply and an
 //    add), ΔQ one, and a_k, b_k carry one each from their own rounding: under 4 relative roundings of
@@ -187,7 +188,8 @@ TEST(Convolution, EveryVersionIsItsWrittenOutUpdateBitForBitAndTheRecursionToRou
       for (auto& level : levels) {
         for (double& q : level) q = flow(random);
       }
-      // Written out: [fused] z_k ← a_k z_k + ΔQ, S ← b_k z_k + S, one point at a time.
+      // Written out: z_k ← a_k z_k + ΔQ, a multiply and an add, then S ← b_k z_k + S, [fused], one
+      // point at a time.
       std::vector<double> writtenOut[2];
       for (const bool fused : {false, true}) {
         std::vector<double> z(static_cast<std::size_t>(terms) * points, 0.0), loss(points);
@@ -198,7 +200,7 @@ TEST(Convolution, EveryVersionIsItsWrittenOutUpdateBitForBitAndTheRecursionToRou
             double sum = 0.0;
             for (int k = 0; k < terms; ++k) {
               double& history = z[static_cast<std::size_t>(k) * points + j];
-              history = multiplyAdd(decay[k], history, change);
+              history = decay[k] * history + change;  // never fused (friction/unsteady_friction.cpp)
               sum = multiplyAdd(gain[k], history, sum);
             }
             loss[j] = sum * scale;
