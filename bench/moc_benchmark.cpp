@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
+#include "friction/friction_factor_table.hpp"
 #include "friction/pipe_friction.hpp"
 #include "segment/moc_segment.hpp"
 #include "surge/loader.hpp"
@@ -66,6 +68,42 @@ void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const F
   state.counters["time_per_node_step"] = benchmark::Counter(nodeSteps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(std::string(frictionName(friction.model)) + ", " + std::to_string(built.info.weightingTerms) + " terms");
 }
+
+// The quasi-steady lookup alone (friction/friction_factor_table.hpp), F at each of the rig's 762
+// points from the flows of a quasi-steady segment after 1 000 of runMocInterior's steps (four
+// buckets of the table, eight changes of bucket along the pipe: the kind case for its loads), over
+// the whole pipe at once: what the step's lookup passes cost without the interior between them
+// (docs/performance.md §Session 21).
+void quasiSteadyLookup(benchmark::State& state) {
+  const int reaches = 761;
+  const PipeDefinition pipe = seedPipe(reaches);
+  const FluidDefinition fluid;
+  const double dx = 0.02, dt = dx / pipe.waveSpeed, flow = 7.17e-5;
+  const double area = std::numbers::pi * pipe.diameter * pipe.diameter / 4.0;
+  FrictionDefinition friction;
+  friction.model = FrictionModel::quasi_steady;
+  FrictionTableCache tables;
+  PipeFriction built = buildPipeFriction(pipe, friction, fluid, {dx, dt, pipe.waveSpeed, 1.0, reaches + 1}, flow, tables);
+  MocSegmentParameters parameters;
+  parameters.reaches = reaches;
+  parameters.impedance = pipe.waveSpeed / (fluid.gravity * area);
+  parameters.steadyFriction = built.steady;
+  MocSegment segment(parameters, nullptr, 46.14, 46.0, flow);
+  const EndState start{46.14, -flow}, ends[2] = {{46.0, flow}, {60.0, 0.5 * flow}};
+  for (int step = 0; step < 1000; ++step) segment.advance(start, ends[(step / 100) % 2]);
+  const std::vector<double> flows(segment.flows().begin(), segment.flows().end());
+  const QuasiSteadyFriction& quasi = built.steady.quasi;
+  std::vector<double> impedance(flows.size());
+  for (auto _ : state) {
+    quasiSteadyImpedance(static_cast<int>(flows.size()), quasi.scale, quasi.reynoldsPerFlow, quasi.table->pairs(),
+                         flows.data(), impedance.data());
+    benchmark::DoNotOptimize(impedance.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["time_per_node_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * flows.size(),
+                                                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(quasiSteadyLookup)->Name("BM_QuasiSteadyLookup");
 
 void mocInterior(benchmark::State& state) {
   const int reaches = static_cast<int>(state.range(1));

@@ -13,7 +13,7 @@ if [ ! -f out/grid_72x72.yaml ]; then
   mkdir -p out && /usr/bin/python3 scripts/generate_grid_network.py --rows 72 --columns 72 --demand-scale 0.0193 --out out/grid_72x72.yaml
 fi
 "$build/bench/surge_benchmarks" --benchmark_counters_tabular=true --benchmark_min_time=0.5 \
-  --benchmark_filter='BM_CoreClock|BM_LargeNetworkSteps|BM_BareMocInterior/reaches:761|BM_MocInterior/.*/reaches:761|BM_MocInteriorEnvelope|BM_MocLevels/reaches:761|BM_MocShortPipe|BM_MocConvolution10Terms|BM_MocStretches/.*/reaches:761|BM_SphStretches/.*/reaches:761|BM_Convolution|BM_StoreAfterMultiplyAdd|BM_Sph.*/761|BM_SphFriction|BM_Node|BM_ReferenceRunTest1|BM_ReferenceRunOutput|BM_FullHistoryRowCopy'
+  --benchmark_filter='BM_CoreClock|BM_LargeNetworkSteps|BM_BareMocInterior/reaches:761|BM_MocInterior/.*/reaches:761|BM_MocInteriorEnvelope|BM_MocLevels/reaches:761|BM_MocShortPipe|BM_MocConvolution10Terms|BM_QuasiSteadyLookup|BM_MocStretches/.*/reaches:761|BM_SphStretches/.*/reaches:761|BM_Convolution|BM_StoreAfterMultiplyAdd|BM_Sph.*/761|BM_SphFriction|BM_Node|BM_ReferenceRunTest1|BM_ReferenceRunOutput|BM_FullHistoryRowCopy'
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 # Process CPU time (user + system) over 15 runs, minimum and median (scripts/process-time.py).
