@@ -84,7 +84,8 @@ void historyStream(benchmark::State& state) {
 BENCHMARK(historyStream)->Name("BM_ConvolutionHistoryStream10Terms")->Arg(201)->Arg(762)->ArgName("points");
 
 // Why the update's z_k ← a_k z_k + ΔQ is a multiply and an add, not a fused multiply-add: the same
-// 10 rows of 201 points (in L1), each value multiplied, added to and stored back, by one fused
+// 10 rows for 201 points (in L1; 216 doubles a row with the padding, all of them done), each value
+// multiplied, added to and stored back, by one fused
 // multiply-add (form 0) or by a multiply and then an add (form 1), and nothing else. On an AMD EPYC
 // of the Zen 3 family the fused form took about 1.5 cycles a 256-bit store, the other one, as an
 // add alone does (2026-12-18, docs/performance.md §Session 21). AVX2 and FMA; skipped without them.

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Compares two builds of the benchmarks on a noisy machine: runs them in turn, ROUNDS times, and
 # prints for each round and binary the minimum over REPETITIONS of every benchmark that FILTER
-# selects: ns per node-step, particle-step or pipe-step where the benchmark reports it (time_per_node_step,
-# time_per_particle_step, time_per_pipe_step), else its real time in the benchmark's own unit. docs/performance.md
+# selects: ns per node-step, particle-step, pipe-step or store where the benchmark reports it
+# (time_per_node_step, time_per_particle_step, time_per_pipe_step, time_per_store), else its real
+# time in the benchmark's own unit. docs/performance.md
 # quotes these minima as ranges over the rounds.
 #
 #   bash scripts/alternate-benchmarks.sh OLD/surge_benchmarks NEW/surge_benchmarks FILTER [REPETITIONS] [ROUNDS]
@@ -21,7 +22,7 @@ minima() {
   "$1" --benchmark_filter="$filter" --benchmark_repetitions="$repetitions" 2>/dev/null |
     awk '$1 ~ /^BM_/ && $1 !~ /_(mean|median|stddev|cv)$/ {
       name = $1; value = $2 + 0; unit = $3
-      if (match($0, /time_per_(node|particle|pipe)_step=[0-9.]+[pnu]?s/)) {
+      if (match($0, /time_per_((node|particle|pipe)_step|store)=[0-9.]+[pnu]?s/)) {
         text = substr($0, RSTART, RLENGTH); sub(/^[a-z_]+=/, "", text); unit = "ns"
         scale = 1
         if (text ~ /ps$/) scale = 0.001; else if (text ~ /us$/) scale = 1000; else if (text ~ /[0-9]s$/) scale = 1e9

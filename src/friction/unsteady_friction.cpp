@@ -65,9 +65,12 @@ namespace {
 // fused z_k the update took 1.49–1.52 ns a point with the history in L1 (201 points) and 1.53–1.55
 // on the rig's 762, with the multiply and add 1.09–1.11 and 1.29–1.33 (2026-12-18,
 // docs/performance.md §Session 21); just streaming that history, each value loaded, added to and
-// stored back, takes 0.89 and 1.01 ns there (bench/convolution_benchmark.cpp). The sum stays fused: it is never stored, and as a
-// multiply and an add each point's chain of dependent steps is half as long again (3 + 3 cycles a
-// term against 4), which made the update 10–18 % slower (1.22 and 1.49 ns).
+// stored back, takes 0.89 and 1.01 ns there (bench/convolution_benchmark.cpp). The sum stays
+// fused: it is never stored, and as a multiply and an add too it made the update slower, 1.22 and
+// 1.49 ns against 1.105 and 1.263 in the same rounds. The multiply and the add stay two operations
+// only because the project builds with -ffp-contract=off (CMakeLists.txt): GCC's _mm256_mul_pd and
+// _mm256_add_pd are plain vector arithmetic, which it would otherwise contract into one
+// multiply-add in an "fma" target.
 // Every point adds its terms in the order k = 0, 1, … in every version; the versions that fuse
 // (AVX2 + FMA, AVX-512, and the baseline where the target has a fast FMA) round each S ← b_k z_k + S
 // once and so give the same bits, the unfused x86-64 baseline rounds it twice (tests/unit/
@@ -98,7 +101,8 @@ constexpr int kBlock = 8;
 // blocks last to first. A point may still go through a block in one sweep and alone in another (a
 // segment updating stretch by stretch splits the pipe elsewhere): the same bits, since the vector
 // multiply-adds and std::fma round alike, and the unfused baseline's a·b + c is never contracted
-// (-ffp-contract=off; tests/unit/convolution_test.cpp checks every size from 1 to 40 points).
+// (-ffp-contract=off, which also keeps every version's z_k a multiply and an add; tests/unit/
+// convolution_test.cpp checks every size from 1 to 40 points).
 struct SweepBlocks {
   int wideEnd, narrowEnd;
   SweepBlocks(int points, int wide, int narrow)

@@ -1,5 +1,6 @@
 // The instruction-set versions of the hot loops that fuse their multiply-adds (the MOC interior kernel,
-// segment/moc_interior_kernel.hpp, and the convolution friction update, friction/unsteady_friction.cpp),
+// segment/moc_interior_kernel.hpp, and the convolution friction update's sum, friction/unsteady_friction.cpp,
+// whose z_k are a multiply and an add in every version),
 // and which of them runs. The versions that fuse (AVX2 + FMA, AVX-512, and the baseline where the
 // target has a fast FMA, as aarch64) round every operation the same way, so which one runs changes the
 // speed, never the bits; the unfused baseline of x86-64 processors without FMA rounds each multiply-add

@@ -144,7 +144,8 @@ TEST(Convolution, ExponentialSumsAgainstTheExactZielkeConvolution) {
 }
 
 
-// The update's versions (the state kept as z_k = y_k / b_k, updated with multiply-adds), on pipes of
+// The update's versions (the state kept as z_k = y_k / b_k, updated by a multiply and an add, summed
+// with multiply-adds), on pipes of
 // 1 to 40 points (every remainder of the 16- and 32-point blocks, with 0 and 1 blocks, and so every
 // number of 4- and 8-point blocks after them) and the rig's 762, over random flow histories, at the rig's Δτ (a_k from 0.95 to 1) and at a stiff one (Δτ = 1e-4,
 // nΔτ up to 35: a_k down to 6e-16).
