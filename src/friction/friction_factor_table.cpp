@@ -73,30 +73,43 @@ __attribute__((target("avx512f"))) void quasiSteadyImpedanceAvx512(int points, d
 // side in the table, loaded together (16 bytes), two lanes to a register half, then unpacked into
 // the values and the slopes. On an AMD EPYC of the Zen 3 family that took 0.78 ns per point, the
 // value and the slope loaded alone from two arrays 0.88 ns, AVX2's gather instructions 1.3–1.4 ns
-// and the portable loop 1.4–1.5 ns (docs/performance.md §Kernels). AVX2 has no unsigned 64-bit
-// minimum; the bucket is never negative (the clamped Re is ≥ 1, or a NaN whose bits shifted down
-// stay below 2^19), so the signed comparison clamps it alike.
+// and the portable loop 1.4–1.5 ns (docs/performance.md §Kernels). The bucket's clamp to the table
+// is a minimum of Re itself, min(max(1, Re), top) with top the last bucket's largest value, whose
+// bits then give the bucket's byte offset (a subtraction, a shift and a mask) and its start (a
+// mask): five vector operations for four points where clamping the shifted bits with a comparison
+// and a blend and rebuilding the start from them took six, and the general registers' four shifts
+// of the indices are gone. Quasi-steady λ at 761 reaches went 1.25–1.29 → 1.18–1.20 ns a node-step
+// (2026-12-18, docs/performance.md §Session 21). The bits are the portable loop's: in range the same bucket and start; beyond the
+// table the last bucket and its line through the unclamped Re, as `bucket < kBuckets ? … :
+// kBuckets − 1` gives; a NaN Re also takes the last bucket (min(NaN, top) is top) and stays a NaN.
 __attribute__((target("avx2"))) void quasiSteadyImpedanceAvx2(int points, double scale, double reynoldsPerFlow,
                                                                const double* __restrict pairs,
                                                                const double* __restrict Q, double* __restrict F) {
   using Table = FrictionFactorTable;
   const __m256d one = _mm256_set1_pd(1.0), perFlow = _mm256_set1_pd(reynoldsPerFlow), scaled = _mm256_set1_pd(scale);
   const __m256d sign = _mm256_set1_pd(-0.0);
-  const __m256i first = _mm256_set1_epi64x(static_cast<long long>(Table::kFirstBucket));
-  const __m256i last = _mm256_set1_epi64x(static_cast<long long>(Table::kBuckets - 1));
+  // The largest Re of the last bucket, the bits below a bucket's start, and each bucket's byte
+  // offset in the table from the clamped Re's bits: ((bits − bits(1)) >> 41) & −16 is 16 × bucket.
+  const __m256d top = _mm256_set1_pd(std::bit_cast<double>(((Table::kBuckets + Table::kFirstBucket) << Table::kShift) - 1));
+  const __m256d startMask = _mm256_castsi256_pd(_mm256_set1_epi64x(-(std::int64_t{1} << Table::kShift)));
+  const __m256i firstBits = _mm256_set1_epi64x(static_cast<long long>(Table::kFirstBucket << Table::kShift));
+  const __m256i pairBytes = _mm256_set1_epi64x(-16);
+  const char* table = reinterpret_cast<const char*>(pairs);
   int i = 0;
   for (; i + 4 <= points; i += 4) {
     const __m256d reynolds = _mm256_mul_pd(_mm256_andnot_pd(sign, _mm256_loadu_pd(Q + i)), perFlow);
     const __m256d clamped = _mm256_max_pd(one, reynolds);
-    const __m256i unclamped = _mm256_sub_epi64(_mm256_srli_epi64(_mm256_castpd_si256(clamped), Table::kShift), first);
-    const __m256i bucket = _mm256_blendv_epi8(unclamped, last, _mm256_cmpgt_epi64(unclamped, last));
-    const __m256d start = _mm256_castsi256_pd(_mm256_slli_epi64(_mm256_add_epi64(bucket, first), Table::kShift));
-    const __m128i low = _mm256_castsi256_si128(bucket), high = _mm256_extracti128_si256(bucket, 1);
-    const long long i0 = _mm_cvtsi128_si64(low), i1 = _mm_extract_epi64(low, 1);
-    const long long i2 = _mm_cvtsi128_si64(high), i3 = _mm_extract_epi64(high, 1);
+    const __m256d inTable = _mm256_min_pd(clamped, top);  // a NaN Re gives top: the last bucket
+    const __m256i offset = _mm256_and_si256(
+        _mm256_srli_epi64(_mm256_sub_epi64(_mm256_castpd_si256(inTable), firstBits), Table::kShift - 4), pairBytes);
+    const __m256d start = _mm256_and_pd(inTable, startMask);
+    const __m128i low = _mm256_castsi256_si128(offset), high = _mm256_extracti128_si256(offset, 1);
+    const long long o0 = _mm_cvtsi128_si64(low), o1 = _mm_extract_epi64(low, 1);
+    const long long o2 = _mm_cvtsi128_si64(high), o3 = _mm_extract_epi64(high, 1);
+    auto pair = [table](long long byteOffset) { return reinterpret_cast<const double*>(table + byteOffset); };
     // [value, slope] of lanes 0 and 2, and of lanes 1 and 3.
-    const __m256d even = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(pairs + 2 * i0)), _mm_loadu_pd(pairs + 2 * i2), 1);
-    const __m256d odd = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(pairs + 2 * i1)), _mm_loadu_pd(pairs + 2 * i3), 1);
+    const __m256d even = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(pair(o0))), _mm_loadu_pd(pair(o2)), 1);
+    const __m256d odd = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(pair(o1))), _mm_loadu_pd(pair(o3)), 1);
     const __m256d value = _mm256_unpacklo_pd(even, odd), slope = _mm256_unpackhi_pd(even, odd);
     const __m256d lambdaRe = _mm256_add_pd(value, _mm256_mul_pd(slope, _mm256_sub_pd(clamped, start)));
     _mm256_storeu_pd(F + i, _mm256_mul_pd(scaled, lambdaRe));
