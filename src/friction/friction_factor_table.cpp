@@ -79,9 +79,10 @@ __attribute__((target("avx512f"))) void quasiSteadyImpedanceAvx512(int points, d
 // mask): five vector operations for four points where clamping the shifted bits with a comparison
 // and a blend and rebuilding the start from them took six, and the general registers' four shifts
 // of the indices are gone. Quasi-steady λ at 761 reaches went 1.25–1.29 → 1.18–1.20 ns a node-step
-// (2026-12-18, docs/performance.md §Session 21). The bits are the portable loop's: in range the same bucket and start; beyond the
-// table the last bucket and its line through the unclamped Re, as `bucket < kBuckets ? … :
-// kBuckets − 1` gives; a NaN Re also takes the last bucket (min(NaN, top) is top) and stays a NaN.
+// (2026-12-18, docs/performance.md §Session 21). The bits are the portable loop's: in range the
+// same bucket and start; beyond the table the last bucket and its line through the unclamped Re,
+// as `bucket < kBuckets ? … : kBuckets − 1` gives; a NaN Re also takes the last bucket
+// (min(NaN, top) is top) and stays a NaN.
 __attribute__((target("avx2"))) void quasiSteadyImpedanceAvx2(int points, double scale, double reynoldsPerFlow,
                                                                const double* __restrict pairs,
                                                                const double* __restrict Q, double* __restrict F) {
