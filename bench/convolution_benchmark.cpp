@@ -85,10 +85,10 @@ BENCHMARK(historyStream)->Name("BM_ConvolutionHistoryStream10Terms")->Arg(201)->
 
 // Why the update's z_k ← a_k z_k + ΔQ is a multiply and an add, not a fused multiply-add: the same
 // 10 rows for 201 points (in L1; 216 doubles a row with the padding, all of them done), each value
-// multiplied, added to and stored back, by one fused
-// multiply-add (form 0) or by a multiply and then an add (form 1), and nothing else. On an AMD EPYC
-// of the Zen 3 family the fused form took about 1.5 cycles a 256-bit store, the other one, as an
-// add alone does (2026-12-18, docs/performance.md §Session 21). AVX2 and FMA; skipped without them.
+// multiplied, added to and stored back, by one fused multiply-add (form 0) or by a multiply and
+// then an add (form 1), and nothing else. On an AMD EPYC of the Zen 3 family the fused form took
+// about 1.5 cycles a 256-bit store, the other one, as an add alone does (2026-12-18,
+// docs/performance.md §Session 21). AVX2 and FMA; skipped without them.
 #if SURGE_INSTRUCTION_SET_VERSIONS
 template <bool kFused>
 __attribute__((target("avx2,fma"))) void multiplyAddRows(double* __restrict history, std::size_t values) {

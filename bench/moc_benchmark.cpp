@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <vector>
 
@@ -33,20 +34,40 @@ PipeDefinition seedPipe(int reaches) {
   return pipe;
 }
 
-void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const FrictionDefinition& friction,
-                    int reaches, bool stretches = true, bool envelope = false, bool inPlace = true) {
+// One segment of the seed's pipe with `friction`, stepped by advanceRig: the flow, the start's fixed
+// state and the end's two states, which alternate every 100 steps so the flow keeps changing (the
+// history terms see real work).
+constexpr double kRigFlow = 7.17e-5;
+struct RigSegment {
+  PipeFriction friction;  // its unsteady part moved into the segment
+  std::unique_ptr<MocSegment> segment;
+};
+RigSegment rigSegment(const PipeDefinition& pipe, const FrictionDefinition& friction, int reaches,
+                      bool stretches = true, bool inPlace = true) {
   const FluidDefinition fluid;
-  const double dx = 0.02, dt = dx / pipe.waveSpeed, flow = 7.17e-5;
+  const double dx = 0.02, dt = dx / pipe.waveSpeed;
   const double area = std::numbers::pi * pipe.diameter * pipe.diameter / 4.0;
   FrictionTableCache tables;
-  PipeFriction built = buildPipeFriction(pipe, friction, fluid, {dx, dt, pipe.waveSpeed, 1.0, reaches + 1}, flow, tables);
+  RigSegment rig{buildPipeFriction(pipe, friction, fluid, {dx, dt, pipe.waveSpeed, 1.0, reaches + 1}, kRigFlow, tables),
+                 nullptr};
   MocSegmentParameters parameters;
   parameters.reaches = reaches;
   parameters.impedance = pipe.waveSpeed / (fluid.gravity * area);
-  parameters.steadyFriction = built.steady;
+  parameters.steadyFriction = rig.friction.steady;
   parameters.stretches = stretches;
   parameters.inPlace = inPlace;
-  MocSegment segment(parameters, std::move(built.unsteady), 46.14, 46.0, flow);
+  rig.segment = std::make_unique<MocSegment>(parameters, std::move(rig.friction.unsteady), 46.14, 46.0, kRigFlow);
+  return rig;
+}
+void advanceRig(MocSegment& segment, long step) {
+  const EndState start{46.14, -kRigFlow}, ends[2] = {{46.0, kRigFlow}, {60.0, 0.5 * kRigFlow}};
+  segment.advance(start, ends[(step / 100) % 2]);
+}
+
+void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const FrictionDefinition& friction,
+                    int reaches, bool stretches = true, bool envelope = false, bool inPlace = true) {
+  RigSegment rig = rigSegment(pipe, friction, reaches, stretches, inPlace);
+  MocSegment& segment = *rig.segment;
   // The extremes laid out as the recorder lays out those a segment tracks: each on a cache line
   // plus seven doubles, so that point 1, where the kernel's vector stores start, begins a line.
   const std::size_t padded = roundUpToCacheLines(segment.heads().size() + kDoublesPerCacheLine - 1);
@@ -56,43 +77,30 @@ void runMocInterior(benchmark::State& state, const PipeDefinition& pipe, const F
   std::copy(segment.heads().begin(), segment.heads().end(), highest);
   std::copy(segment.heads().begin(), segment.heads().end(), lowest);
   if (envelope) segment.trackEnvelope(highest, lowest);
-  // Ends alternate between two states so the flow keeps changing (the history terms see real work).
-  const EndState start{46.14, -flow}, ends[2] = {{46.0, flow}, {60.0, 0.5 * flow}};
   long step = 0;
   for (auto _ : state) {
-    segment.advance(start, ends[(step++ / 100) % 2]);
+    advanceRig(segment, step++);
     benchmark::DoNotOptimize(segment.heads().data());
   }
   const double nodeSteps = static_cast<double>(state.iterations()) * (reaches - 1);
   // Printed in seconds per node-step with an SI prefix: "424p" is 0.424 ns.
   state.counters["time_per_node_step"] = benchmark::Counter(nodeSteps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.SetLabel(std::string(frictionName(friction.model)) + ", " + std::to_string(built.info.weightingTerms) + " terms");
+  state.SetLabel(std::string(frictionName(friction.model)) + ", " + std::to_string(rig.friction.info.weightingTerms) + " terms");
 }
 
 // The quasi-steady lookup alone (friction/friction_factor_table.hpp), F at each of the rig's 762
-// points from the flows of a quasi-steady segment after 1 000 of runMocInterior's steps (four
+// points from the flows of a quasi-steady segment after 1 000 of advanceRig's steps (four
 // buckets of the table, eight changes of bucket along the pipe: the kind case for its loads), over
 // the whole pipe at once: what the step's lookup passes cost without the interior between them
 // (docs/performance.md §Session 21).
 void quasiSteadyLookup(benchmark::State& state) {
   const int reaches = 761;
-  const PipeDefinition pipe = seedPipe(reaches);
-  const FluidDefinition fluid;
-  const double dx = 0.02, dt = dx / pipe.waveSpeed, flow = 7.17e-5;
-  const double area = std::numbers::pi * pipe.diameter * pipe.diameter / 4.0;
   FrictionDefinition friction;
   friction.model = FrictionModel::quasi_steady;
-  FrictionTableCache tables;
-  PipeFriction built = buildPipeFriction(pipe, friction, fluid, {dx, dt, pipe.waveSpeed, 1.0, reaches + 1}, flow, tables);
-  MocSegmentParameters parameters;
-  parameters.reaches = reaches;
-  parameters.impedance = pipe.waveSpeed / (fluid.gravity * area);
-  parameters.steadyFriction = built.steady;
-  MocSegment segment(parameters, nullptr, 46.14, 46.0, flow);
-  const EndState start{46.14, -flow}, ends[2] = {{46.0, flow}, {60.0, 0.5 * flow}};
-  for (int step = 0; step < 1000; ++step) segment.advance(start, ends[(step / 100) % 2]);
-  const std::vector<double> flows(segment.flows().begin(), segment.flows().end());
-  const QuasiSteadyFriction& quasi = built.steady.quasi;
+  RigSegment rig = rigSegment(seedPipe(reaches), friction, reaches);
+  for (long step = 0; step < 1000; ++step) advanceRig(*rig.segment, step);
+  const std::vector<double> flows(rig.segment->flows().begin(), rig.segment->flows().end());
+  const QuasiSteadyFriction& quasi = rig.friction.steady.quasi;
   std::vector<double> impedance(flows.size());
   for (auto _ : state) {
     quasiSteadyImpedance(static_cast<int>(flows.size()), quasi.scale, quasi.reynoldsPerFlow, quasi.table->pairs(),

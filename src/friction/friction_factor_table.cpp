@@ -78,7 +78,7 @@ __attribute__((target("avx512f"))) void quasiSteadyImpedanceAvx512(int points, d
 // bits then give the bucket's byte offset (a subtraction, a shift and a mask) and its start (a
 // mask): five vector operations for four points where clamping the shifted bits with a comparison
 // and a blend and rebuilding the start from them took six, and the general registers' four shifts
-// of the indices are gone. Quasi-steady λ at 761 reaches went 1.25–1.29 → 1.18–1.20 ns a node-step
+// of the indices are gone. Quasi-steady λ at 761 reaches went 1.25–1.30 → 1.17–1.20 ns a node-step
 // (2026-12-18, docs/performance.md §Session 21). The bits are the portable loop's: in range the
 // same bucket and start; beyond the table the last bucket and its line through the unclamped Re,
 // as `bucket < kBuckets ? … : kBuckets − 1` gives; a NaN Re also takes the last bucket
